@@ -1,0 +1,24 @@
+"""Configuration checks shared by the Hydra apps: fail before any work, naming the key."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """A configuration value that cannot work; the message names the key."""
+
+
+def require_positive_int(value: Any, key: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
+        raise ConfigError(f"{key} must be a positive integer, got {value!r}")
+    return value
+
+
+def require_choices(values: Iterable[Any], allowed: Iterable[Any], key: str) -> list:
+    values, allowed = list(values), list(allowed)
+    unknown = [v for v in values if v not in allowed]
+    if unknown or not values:
+        raise ConfigError(f"{key}: unknown or empty {unknown or values}; choose from {allowed}")
+    return values

@@ -1,0 +1,99 @@
+"""Episodes: a layout, a start and goal in free space, and the RRT* path whose nodes are the sub-goals."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from abn_torchrl.planning import PathNotFound, PlannerConfig, plan_path, split_path
+from abn_torchrl.scene.geometry import ClearanceMap, Footprints
+from abn_torchrl.scene.layout import Layout
+
+
+class World:
+    """A layout with its collision footprints (for the robot's height) and clearance grid."""
+
+    def __init__(self, layout: Layout, robot_height: float) -> None:
+        self.layout = layout
+        self.footprints: Footprints = layout.footprints(height=robot_height)
+
+    @cached_property
+    def clearance_map(self) -> ClearanceMap:
+        return ClearanceMap(self.footprints, self.layout.bounds)
+
+    def clearance(self, points: np.ndarray) -> np.ndarray:
+        return self.footprints.clearance(points)
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One navigation task: ``start`` (x, y, yaw), ``goal`` (x, y), RRT* ``path`` (N, 2) and ``subgoals`` (M, 2)."""
+
+    world: World
+    start: tuple[float, float, float]
+    goal: tuple[float, float]
+    path: np.ndarray
+    subgoals: np.ndarray
+
+
+@dataclass(frozen=True)
+class EpisodeSampler:
+    """Draws episodes: free start and goal at least ``min_goal_distance`` apart, planned in the map
+    inflated by ``robot_radius + planning_margin``; an unplannable draw is redrawn (``max_tries``)."""
+
+    robot_radius: float
+    planning_margin: float
+    min_goal_distance: float
+    planner: PlannerConfig
+    max_tries: int = 20
+
+    @property
+    def inflation(self) -> float:
+        return self.robot_radius + self.planning_margin
+
+    def sample(self, world: World, rng: np.random.Generator) -> Episode:
+        layout, cmap = world.layout, world.clearance_map
+        failures = []
+        for _ in range(self.max_tries):
+            start = layout.start or (*self._free_point(world, rng), float(rng.uniform(-math.pi, math.pi)))
+            goal = layout.goal
+            if goal is None:
+                goal = self._free_point(world, rng, away_from=start[:2])
+            try:
+                path = plan_path(
+                    lambda x, y: cmap.clearance_at(x, y) >= self.inflation,
+                    layout.bounds,
+                    start[:2],
+                    goal,
+                    seed=int(rng.integers(2**31 - 1)),
+                    config=self.planner,
+                )
+            except (PathNotFound, ValueError) as err:
+                failures.append(str(err))
+                continue
+            subgoals = split_path(path, self.planner.subgoal_spacing_m)
+            return Episode(world, tuple(map(float, start)), tuple(map(float, goal)), path, subgoals)
+        raise RuntimeError(
+            f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "
+            f"(robot radius {self.robot_radius} m + margin {self.planning_margin} m); last errors: {failures[-3:]}"
+        )
+
+    def _free_point(
+        self, world: World, rng: np.random.Generator, away_from: tuple[float, float] | None = None
+    ) -> tuple[float, float]:
+        xmin, xmax, ymin, ymax = world.layout.bounds
+        for _ in range(10_000):
+            x, y = float(rng.uniform(xmin, xmax)), float(rng.uniform(ymin, ymax))
+            if world.clearance_map.clearance_at(x, y) < self.inflation:
+                continue
+            if away_from is not None and math.dist((x, y), away_from) < self.min_goal_distance:
+                continue
+            if world.clearance(np.array([x, y]))[0] >= self.inflation:
+                return x, y
+        raise RuntimeError(
+            f"layout {world.layout.name!r}: found no free point with clearance {self.inflation:.2f} m"
+            + (f" at least {self.min_goal_distance} m from the start" if away_from else "")
+        )

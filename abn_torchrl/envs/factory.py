@@ -1,0 +1,55 @@
+"""Build the transformed env from the Hydra ``env`` config, in this process or in a collector worker."""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+from torchrl.envs import Compose, TransformedEnv
+
+from abn_torchrl.config import ConfigError
+from abn_torchrl.envs.home_nav import HomeNavConfig, HomeNavEnv
+from abn_torchrl.transforms import INPUT_TYPES, SegmentationToImage, SelectInput, SubgoalEncoding
+
+TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors")
+
+
+def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig, dict[str, Any]]:
+    """Validate an ``env`` config: the :class:`HomeNavConfig` and the transform options.
+
+    Raises :class:`ConfigError` naming the bad ``env.*`` key.
+    """
+    options = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else dict(cfg)
+    transform = {key: options.pop(key) for key in TRANSFORM_KEYS if key in options}
+    input_type = transform.setdefault("input", "semantic")
+    if input_type not in INPUT_TYPES:
+        raise ConfigError(f"env.input: unknown input type {input_type!r}; choose one of {list(INPUT_TYPES)}")
+    extra = list(transform.pop("extra_sensors", None) or [])
+    options["sensors"] = tuple(dict.fromkeys([input_type, *extra]))
+    try:
+        config = HomeNavConfig(**options)
+    except TypeError as err:
+        raise ConfigError(f"env: {err}") from None
+    except ValueError as err:
+        raise ConfigError(f"env.{err}") from None
+    for key in ("subgoal_max_distance", "max_depth"):
+        if key in transform and not transform[key] > 0:
+            raise ConfigError(f"env.{key} must be positive, got {transform[key]!r}")
+    return config, transform
+
+
+def make_env(cfg: Mapping[str, Any] | DictConfig, seed: int | None = None) -> TransformedEnv:
+    """The env for the configured input type, with its segmentation, sub-goal and input transforms.
+
+    The result has ``"image"`` (float32, C x H x W) and ``"subgoal_features"`` for the network.
+    """
+    config, transform = split_env_config(cfg)
+    env = HomeNavEnv(seed=seed, **{f.name: getattr(config, f.name) for f in dataclasses.fields(config)})
+    steps = []
+    if "semantic" in config.sensors:
+        steps.append(SegmentationToImage(transform.get("semantic_encoding", "onehot")))
+    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0)))
+    steps.append(SelectInput(transform["input"], max_depth=transform.get("max_depth", 5.0)))
+    return TransformedEnv(env, Compose(*steps))

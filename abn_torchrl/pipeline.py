@@ -1,0 +1,100 @@
+"""``python -m abn_torchrl.pipeline``: every stage in order, writing one run folder under ``outputs/``.
+
+Stage ``tour``: on each layout, plan an RRT* path, drive the scripted sub-goal follower along it and
+write the top-down map (path, sub-goals, trajectory) and a strip of ego views (sim and real).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+
+import hydra
+import numpy as np
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.envs import HomeNavEnv, follow_episode
+from abn_torchrl.envs.factory import split_env_config
+from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
+from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
+
+
+def validate(cfg: DictConfig) -> None:
+    """Check the whole config before any stage starts."""
+    split_env_config(cfg.env)
+    require_choices(cfg.tour.layouts, available_layouts(), "tour.layouts")
+    require_positive_int(cfg.tour.image_size, "tour.image_size")
+    require_positive_int(cfg.tour.frames_in_strip, "tour.frames_in_strip")
+    if not cfg.tour.seeds:
+        raise ConfigError("tour.seeds must list at least one seed")
+
+
+def tour(cfg: DictConfig, run_dir: Path) -> dict:
+    """Drive the follower on every layout; write maps and ego views; return per-episode stats."""
+    env_config, _ = split_env_config(cfg.env)
+    options = dataclasses.asdict(env_config) | {"sensors": SENSORS, "image_size": cfg.tour.image_size}
+    stats = {}
+    jobs = [(name, seed) for name in cfg.tour.layouts for seed in cfg.tour.seeds]
+    real = None
+    for name, seed in tqdm(jobs, desc="tour: follower episodes", unit="episode"):
+        env = HomeNavEnv(**(options | {"layout": (name,)}))
+        rollout = follow_episode(env, seed)
+        episode = env.episode
+        poses = np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
+        save_topdown(
+            run_dir / "maps" / f"topdown_{name}_seed{seed}.png",
+            episode.world.layout,
+            robot_height=env_config.robot_height,
+            start=episode.start,
+            goal=episode.goal,
+            path=episode.path,
+            subgoals=episode.subgoals,
+            trajectory=poses[:, :2],
+            robot_radius=env_config.robot_radius,
+        )
+        if real is None:
+            real = HomeRenderer(env.config.camera, get_appearance("real"), shader=env_config.shader)
+        real.load(episode.world.layout)
+        picks = np.linspace(0, len(rollout) - 1, cfg.tour.frames_in_strip).round().astype(int)
+        real_views = [real.render(tuple(poses[i]), SENSORS, np.random.default_rng(i)) for i in picks]
+        save_ego_strip(
+            run_dir / "views" / f"ego_{name}_seed{seed}.png",
+            {
+                "sim rgb": [rollout["rgb"][i].numpy() for i in picks],
+                "sim depth": [colorize_depth(rollout["depth"][i].numpy()) for i in picks],
+                "sim semantic": [colorize_semantic(rollout["semantic"][i].numpy()) for i in picks],
+                "real rgb": [view["rgb"] for view in real_views],
+                "real depth": [colorize_depth(view["depth"]) for view in real_views],
+            },
+            column_titles=[f"step {i}" for i in picks],
+        )
+        stats[f"{name}/seed{seed}"] = {
+            "steps": len(rollout),
+            "success": bool(rollout["next", "success"][-1]),
+            "collision": bool(rollout["next", "collision"].any()),
+            "return": float(rollout["next", "reward"].sum()),
+            "path_length_m": float(np.linalg.norm(np.diff(episode.path, axis=0), axis=1).sum()),
+            "subgoals": len(episode.subgoals),
+            "final_goal_distance_m": float(rollout["next", "goal_distance"][-1]),
+        }
+        env.close()
+    (run_dir / "tour.json").write_text(json.dumps(stats, indent=2))
+    return stats
+
+
+@hydra.main(config_path="../conf", config_name="pipeline", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    validate(cfg)
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
+    stats = tour(cfg, run_dir)
+    ok = sum(s["success"] for s in stats.values())
+    print(f"tour: follower reached the goal in {ok}/{len(stats)} episodes; results in {run_dir}")
+
+
+if __name__ == "__main__":
+    main()

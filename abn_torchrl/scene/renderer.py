@@ -1,0 +1,233 @@
+"""The SAPIEN home: one long-lived scene per process, rebuilt in place when the layout changes."""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import sapien
+
+from abn_torchrl.scene.appearance import Appearance, Surface, apply_camera_noise, apply_depth_noise
+from abn_torchrl.scene.layout import Layout
+
+FLOOR, WALL, FURNITURE = 0, 1, 2
+SEMANTIC_CLASSES = ("floor", "wall", "furniture")
+SENSORS = ("rgb", "depth", "semantic")
+_UPRIGHT = [math.cos(-math.pi / 4), 0.0, math.sin(-math.pi / 4), 0.0]  # cylinders lie along x
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """The robot's front camera: mounted ``height`` m above the floor, pitched down ``pitch_deg``."""
+
+    image_size: int = 64
+    height: float = 0.9
+    pitch_deg: float = 25.0
+    fov_deg: float = 60.0
+    near: float = 0.05
+    far: float = 10.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.image_size, int) or self.image_size <= 0:
+            raise ValueError(f"image_size must be a positive integer, got {self.image_size!r}")
+        if not 0 < self.fov_deg < 180:
+            raise ValueError(f"fov_deg must be in (0, 180), got {self.fov_deg}")
+        if not 0 < self.near < self.far:
+            raise ValueError(f"need 0 < near < far, got near={self.near}, far={self.far}")
+
+
+def _box_mesh(half: np.ndarray, tile_m: float) -> tuple[np.ndarray, ...]:
+    """A box mesh whose UVs are metric (one texture repeat per ``tile_m``), so textures never stretch."""
+    vertices, normals, uvs, triangles = [], [], [], []
+    for axis in range(3):
+        for sign in (-1.0, 1.0):
+            u_axis, v_axis = [a for a in range(3) if a != axis]
+            if sign < 0:
+                u_axis, v_axis = v_axis, u_axis
+            base = len(vertices)
+            for du, dv in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                corner = np.zeros(3)
+                corner[axis] = sign * half[axis]
+                corner[u_axis] = du * half[u_axis]
+                corner[v_axis] = dv * half[v_axis]
+                vertices.append(corner)
+                normal = np.zeros(3)
+                normal[axis] = sign
+                normals.append(normal)
+                uvs.append([(corner[u_axis] + half[u_axis]) / tile_m, (corner[v_axis] + half[v_axis]) / tile_m])
+            if axis == 1:  # (x, z) spans -y: flip so every face winds counter-clockwise seen from outside
+                triangles += [[base, base + 2, base + 1], [base, base + 3, base + 2]]
+            else:
+                triangles += [[base, base + 1, base + 2], [base, base + 2, base + 3]]
+    return (
+        np.asarray(vertices, np.float32),
+        np.asarray(triangles, np.uint32),
+        np.asarray(normals, np.float32),
+        np.asarray(uvs, np.float32),
+    )
+
+
+@functools.cache
+def render_device() -> sapien.render.RenderSystem:
+    """A render system held for the whole process.
+
+    SAPIEN drops its compiled shaders when the last render system goes away, and the next scene's
+    first picture then costs seconds again; holding one keeps them for every later scene.
+    """
+    return sapien.render.RenderSystem()
+
+
+class HomeRenderer:
+    """Renders ego views of a :class:`Layout` from a robot pose.
+
+    The SAPIEN scene and camera live as long as this object; :meth:`load` swaps the layout by
+    rebuilding the actors in place (milliseconds), avoiding the seconds-long first render of a new
+    scene. Semantic ids come from a lookup table from entity id to class filled while building.
+    """
+
+    def __init__(self, camera: CameraConfig, appearance: Appearance, shader: str = "minimal") -> None:
+        self.camera_config = camera
+        self.appearance = appearance
+        sapien.render.set_camera_shader_dir(shader)
+        render_device()
+        self.scene = sapien.Scene()
+        self._materials = {role: self._make_material(surface) for role, surface in appearance.surfaces.items()}
+        self._lights: list = []
+        self._entities: list[sapien.Entity] = []
+        self._class_of_id = np.full(1, WALL, dtype=np.uint8)  # id 0 (background) counts as wall
+        self.layout: Layout | None = None
+        self.camera = self.scene.add_camera(
+            "front", camera.image_size, camera.image_size, math.radians(camera.fov_deg), camera.near, camera.far
+        )
+
+    def _make_material(self, surface: Surface) -> sapien.render.RenderMaterial:
+        material = sapien.render.RenderMaterial(
+            base_color=[*surface.color, 1.0], roughness=surface.roughness, specular=surface.specular
+        )
+        if surface.texture is not None:
+            seed = abs(hash((self.appearance.texture_seed, surface.color))) % (2**32)
+            pixels = surface.texture(np.random.default_rng(seed))
+            material.base_color_texture = sapien.render.RenderTexture2D(pixels, "R8G8B8A8Unorm", srgb=True)
+        return material
+
+    def _add_entity(self, name: str, semantic: int, shapes: list, pose: sapien.Pose) -> None:
+        entity = sapien.Entity()
+        entity.set_name(name)
+        body = sapien.render.RenderBodyComponent()
+        for shape in shapes:
+            body.attach(shape)
+        entity.add_component(body)
+        entity.set_pose(pose)
+        self.scene.add_entity(entity)
+        self._entities.append(entity)
+        if entity.per_scene_id >= len(self._class_of_id):
+            grown = np.full(2 * entity.per_scene_id + 1, WALL, dtype=np.uint8)
+            grown[: len(self._class_of_id)] = self._class_of_id
+            self._class_of_id = grown
+        self._class_of_id[entity.per_scene_id] = semantic
+
+    def _box(self, half: np.ndarray, role: str, local: sapien.Pose) -> sapien.render.RenderShape:
+        surface = self.appearance.surfaces[role]
+        shape = sapien.render.RenderShapeTriangleMesh(*_box_mesh(half, surface.tile_m), self._materials[role])
+        shape.local_pose = local
+        return shape
+
+    def load(self, layout: Layout) -> None:
+        """Make ``layout`` the scene's content (no-op if it already is)."""
+        if layout == self.layout:
+            return
+        for entity in self._entities:
+            self.scene.remove_entity(entity)
+        for light in self._lights:
+            self.scene.remove_light(light)
+        self._entities, self._lights = [], []
+        sx, sy = layout.size
+        margin, slab = layout.wall_thickness + 0.05, 0.05
+        self._add_entity(
+            "floor", FLOOR,
+            [self._box(np.array([sx / 2 + margin, sy / 2 + margin, slab / 2]), "floor", sapien.Pose())],
+            sapien.Pose([sx / 2, sy / 2, -slab / 2]),
+        )  # fmt: skip
+        self._add_entity(
+            "ceiling", WALL,
+            [self._box(np.array([sx / 2 + margin, sy / 2 + margin, slab / 2]), "ceiling", sapien.Pose())],
+            sapien.Pose([sx / 2, sy / 2, layout.wall_height + slab / 2]),
+        )  # fmt: skip
+        for i, box in enumerate(layout.wall_boxes()):
+            cx, cy, hx, hy, yaw = box.rect
+            half = np.array([hx, hy, (box.z1 - box.z0) / 2])
+            pose = sapien.Pose([cx, cy, (box.z0 + box.z1) / 2], _yaw_quat(yaw))
+            self._add_entity(f"wall_{i}", WALL, [self._box(half, "wall", sapien.Pose())], pose)
+        for i, item in enumerate(layout.furniture):
+            shapes = []
+            for part in item.parts():
+                material = self._materials[part.material]
+                if part.shape == "box":
+                    shapes.append(self._box(np.asarray(part.half), part.material, sapien.Pose(part.center)))
+                    continue
+                if part.shape == "cylinder":
+                    shape = sapien.render.RenderShapeCylinder(part.half[0], part.half[2], material)
+                    shape.local_pose = sapien.Pose(part.center, _UPRIGHT)
+                else:
+                    shape = sapien.render.RenderShapeSphere(part.half[0], material)
+                    shape.local_pose = sapien.Pose(part.center)
+                shapes.append(shape)
+            pose = sapien.Pose([*item.position, 0.0], _yaw_quat(item.yaw))
+            self._add_entity(f"{item.kind}_{i}", FURNITURE, shapes, pose)
+        self._set_lights(layout)
+        self.layout = layout
+
+    def _set_lights(self, layout: Layout) -> None:
+        appearance = self.appearance
+        self.scene.set_ambient_light(list(appearance.ambient))
+        for direction, color in appearance.directional:
+            self._lights.append(self.scene.add_directional_light(list(direction), list(color), shadow=False))
+        for (fx, fy, z), color in appearance.point_lights:
+            position = [fx * layout.size[0], fy * layout.size[1], min(z, layout.wall_height - 0.1)]
+            self._lights.append(self.scene.add_point_light(position, list(color), shadow=False))
+
+    def render(
+        self, pose: tuple[float, float, float], sensors: tuple[str, ...], rng: np.random.Generator | None = None
+    ) -> dict[str, np.ndarray]:
+        """Ego views from robot pose (x, y, yaw) for the requested ``sensors``.
+
+        Returns ``rgb`` uint8 (H, W, 3), ``depth`` float32 (1, H, W) in metres and ``semantic``
+        uint8 (H, W) with 0 floor, 1 wall, 2 furniture, each only if requested. The appearance's
+        camera and depth noise are drawn from ``rng``.
+        """
+        if self.layout is None:
+            raise RuntimeError("call load(layout) before render()")
+        x, y, yaw = pose
+        cam = self.camera_config
+        self.camera.set_entity_pose(sapien.Pose([x, y, cam.height], _yaw_pitch_quat(yaw, math.radians(cam.pitch_deg))))
+        self.scene.update_render()
+        self.camera.take_picture()
+        out = {}
+        if "rgb" in sensors:
+            rgb = self.camera.get_picture("Color")[..., :3]
+            if not self.appearance.camera_noise.is_identity:
+                rgb = apply_camera_noise(rgb, self.appearance.camera_noise, rng or np.random.default_rng())
+            out["rgb"] = (rgb * 255 + 0.5).astype(np.uint8)
+        if "depth" in sensors or "semantic" in sensors:
+            position = self.camera.get_picture("PositionSegmentation")
+            if "semantic" in sensors:
+                out["semantic"] = self._class_of_id[position[..., 3]]
+            if "depth" in sensors:
+                depth = np.clip(position[..., 2] * -1e-3, 0.0, cam.far).astype(np.float32)
+                if not self.appearance.depth_noise.is_identity:
+                    depth = apply_depth_noise(depth, self.appearance.depth_noise, rng or np.random.default_rng())
+                out["depth"] = depth[None]
+        return out
+
+
+def _yaw_quat(yaw: float) -> list[float]:
+    return [math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)]
+
+
+def _yaw_pitch_quat(yaw: float, pitch_down: float) -> list[float]:
+    """wxyz quaternion of a rotation by ``yaw`` about z, then ``pitch_down`` about the new y axis."""
+    cy, sy = math.cos(yaw / 2), math.sin(yaw / 2)
+    cp, sp = math.cos(pitch_down / 2), math.sin(pitch_down / 2)
+    return [cy * cp, -sy * sp, cy * sp, sy * cp]

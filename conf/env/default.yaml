@@ -1,0 +1,34 @@
+# The navigation env (abn_torchrl.envs.HomeNavEnv + transforms). Units: metres, degrees.
+input: semantic              # rgb | depth | semantic: the one image the network sees
+semantic_encoding: onehot    # onehot | color: how class ids become a 3-channel image
+subgoal_max_distance: 2.0    # sub-goal distance mapped to 1 by the sub-goal encoding
+max_depth: 5.0               # depth mapped to 1 in the depth input
+extra_sensors: []            # more cameras to render beside the input one (e.g. [rgb] for videos)
+layout: [living_room, living_dining, bedroom_corridor]   # names in conf/scene/ or YAML paths
+appearance: sim              # sim (training look) | real (held-out look)
+image_size: 64
+max_steps: 500
+robot_radius: 0.22           # HSR base footprint
+robot_height: 1.0            # furniture parts below this height are obstacles
+forward_step: 0.25
+turn_deg: 22.5
+camera_height: 0.9
+camera_pitch_deg: 25.0
+camera_fov_deg: 60.0
+subgoal_radius: 0.2          # a sub-goal counts as reached within this distance
+goal_radius: 0.5             # the final goal (success) within this distance, as in the paper
+planning_margin: 0.18        # RRT* plans in the map inflated by robot_radius + this
+min_goal_distance: 2.5       # sampled start and goal are at least this far apart
+subgoal_spacing: 1.0         # consecutive sub-goals at most this far apart
+planner_iterations: 5000     # RRT* iteration cap (reproducible stop)
+planner_min_iterations: 400  # once a path exists, RRT* refines it up to this many iterations
+planner_time_limit: 2.0      # seconds, a guard only
+rewards:
+  goal: 30.0                 # r_goal: reaching a sub-goal (and the goal)
+  crash: -5.0                # r_crash: a forward step into an obstacle (episode ends)
+  dist_scale: 4.0            # r_dist = dist_scale * (d_before - d_after) on forward steps
+  step: 0.0                  # added on every step
+jitter_m: 0.0                # per-episode furniture jitter (uniform +-), 0 = fixed layout
+jitter_deg: 0.0
+swap_prob: 0.0               # per-episode swap of same-kind furniture
+shader: minimal              # SAPIEN camera shader: minimal (fast) | default
