@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,7 +76,12 @@ def render_device() -> sapien.render.RenderSystem:
 
     SAPIEN drops its compiled shaders when the last render system goes away, and the next scene's
     first picture then costs seconds again; holding one keeps them for every later scene.
+
+    Mesa's lavapipe rasterises on ``LP_NUM_THREADS`` threads, by default one per core; with one
+    env per core (collector workers) that oversubscribes the CPU, and one thread was faster even
+    for a single env here (see docs/performance.md). Set the variable yourself to override.
     """
+    os.environ.setdefault("LP_NUM_THREADS", "1")
     return sapien.render.RenderSystem()
 
 
