@@ -1,7 +1,10 @@
-"""``python -m abn_torchrl.pipeline``: every stage in order, writing one run folder under ``outputs/``.
+"""``python -m abn_torchrl.pipeline [preset=quick|paper]``: every stage in order, in one run folder.
 
-Stage ``tour``: on each layout, plan an RRT* path, drive the scripted sub-goal follower along it and
-write the top-down map (path, sub-goals, trajectory) and a strip of ego views (sim and real).
+1. ``tour``: on each layout, plan an RRT* path, drive the scripted sub-goal follower along it and
+   write the top-down map (path, sub-goals, trajectory) and a strip of ego views (sim and real).
+2. ``dqn``: train a DQN for ``env.input`` (or take ``dqn_checkpoint``) into ``dqn/``.
+3. ``navigation``: evaluate it on held-out episodes: ``navigation.json``, ``navigation.md`` (the
+   paper's Table I, sim column) and trajectory plots.
 """
 
 from __future__ import annotations
@@ -19,8 +22,11 @@ from tqdm import tqdm
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.factory import split_env_config
+from abn_torchrl.evaluate import evaluate_checkpoint, write_navigation
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
+from abn_torchrl.train_dqn import train
+from abn_torchrl.train_dqn import validate as validate_training
 
 
 def validate(cfg: DictConfig) -> None:
@@ -31,6 +37,11 @@ def validate(cfg: DictConfig) -> None:
     require_positive_int(cfg.tour.frames_in_strip, "tour.frames_in_strip")
     if not cfg.tour.seeds:
         raise ConfigError("tour.seeds must list at least one seed")
+    if cfg.dqn_checkpoint is None:
+        validate_training(cfg)
+    elif not Path(cfg.dqn_checkpoint).exists():
+        raise ConfigError(f"dqn_checkpoint: {cfg.dqn_checkpoint} does not exist")
+    require_positive_int(cfg.evaluate.trials, "evaluate.trials")
 
 
 def tour(cfg: DictConfig, run_dir: Path) -> dict:
@@ -93,7 +104,12 @@ def main(cfg: DictConfig) -> None:
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
     stats = tour(cfg, run_dir)
     ok = sum(s["success"] for s in stats.values())
-    print(f"tour: follower reached the goal in {ok}/{len(stats)} episodes; results in {run_dir}")
+    print(f"tour: the scripted follower reached the goal in {ok}/{len(stats)} episodes")
+    checkpoint = cfg.dqn_checkpoint or train(cfg, run_dir / "dqn")["checkpoint"]
+    e = cfg.evaluate
+    result = evaluate_checkpoint(str(checkpoint), e.trials, e.seed, e.trajectory_plots_per_layout, run_dir)
+    print(write_navigation([result], run_dir, e.trials, e.seed))
+    print(f"results in {run_dir}")
 
 
 if __name__ == "__main__":

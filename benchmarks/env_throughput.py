@@ -55,10 +55,16 @@ def collector_rate(num_workers: int, frames: int) -> float:
     policy = RandomPolicy(spec)
     frames_per_batch = 200
     if num_workers == 1:
-        collector = Collector(env_fn, policy, frames_per_batch=frames_per_batch, total_frames=-1)
+        collector = Collector(
+            env_fn, policy, frames_per_batch=frames_per_batch, total_frames=-1, auto_register_policy_transforms=False
+        )
     else:
         collector = MultiSyncCollector(
-            [env_fn] * num_workers, policy, frames_per_batch=frames_per_batch, total_frames=-1
+            [env_fn] * num_workers,
+            policy,
+            frames_per_batch=frames_per_batch,
+            total_frames=-1,
+            auto_register_policy_transforms=False,
         )
     collected, start = 0, None
     for i, batch in enumerate(collector):

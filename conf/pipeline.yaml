@@ -1,9 +1,19 @@
 # python -m abn_torchrl.pipeline: every stage in order, results in one run folder.
 defaults:
   - env: default
+  - model: qnet
+  - train: dqn
   - _self_
+  - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
 
-seed: 0
+seed: 0                      # training episode seeds (see train_dqn.yaml)
+eval_seed: 1000000           # the training run's periodic evaluation episodes
+resume: null
+dqn_checkpoint: null         # evaluate this checkpoint (e.g. checkpoints/dqn_semantic.pt) instead of training
+evaluate:
+  trials: 50
+  seed: 2000000              # held-out navigation trials
+  trajectory_plots_per_layout: 2
 tour:
   layouts: [living_room, living_dining, bedroom_corridor]
   seeds: [0, 1]              # one follower episode per layout and seed

@@ -26,7 +26,13 @@ def collect(collector, batches: int) -> list:
 
 def test_in_process_collector_yields_network_inputs():
     env_fn = partial(make_env, CFG, seed=0)
-    collector = Collector(env_fn, RandomPolicy(env_fn().action_spec), frames_per_batch=50, total_frames=-1)
+    collector = Collector(
+        env_fn,
+        RandomPolicy(env_fn().action_spec),
+        frames_per_batch=50,
+        total_frames=-1,
+        auto_register_policy_transforms=False,
+    )
     (batch,) = collect(collector, 1)
     assert batch["image"].shape == (50, 3, 16, 16)
     assert batch["next", "subgoal_features"].shape == (50, 2)
@@ -37,7 +43,9 @@ def test_in_process_collector_yields_network_inputs():
 def test_two_worker_sync_collector_runs_and_episodes_reset():
     env_fn = partial(make_env, CFG)
     policy = RandomPolicy(env_fn().action_spec)
-    collector = MultiSyncCollector([env_fn, env_fn], policy, frames_per_batch=120, total_frames=-1)
+    collector = MultiSyncCollector(
+        [env_fn, env_fn], policy, frames_per_batch=120, total_frames=-1, auto_register_policy_transforms=False
+    )
     collector.set_seed(3)
     batches = collect(collector, 3)
     for batch in batches:

@@ -1,0 +1,58 @@
+"""Checkpoints: atomic writes and safe loading (``torch.load(weights_only=True)``) with clear errors."""
+
+from __future__ import annotations
+
+import os
+import pickle
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import torch
+
+
+class CheckpointError(RuntimeError):
+    """A checkpoint that is missing, unreadable, of another kind, or does not fit the model."""
+
+
+def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
+    """Write ``payload`` (tensors, state dicts and plain Python values) to ``path`` atomically:
+    to a temporary file in the same folder, then renamed, so a kill never leaves half a file."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save(payload, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_checkpoint(path: str | Path, kind: str) -> dict[str, Any]:
+    """Load a checkpoint written by :func:`save_checkpoint` whose ``"kind"`` is ``kind``."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoints" / f"{kind}.pt"
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except (RuntimeError, pickle.UnpicklingError, EOFError, OSError, ValueError) as err:
+        raise CheckpointError(f"checkpoint {path} is not a readable checkpoint ({type(err).__name__}: {err})") from None
+    if not isinstance(payload, dict) or payload.get("kind") != kind:
+        found = payload.get("kind") if isinstance(payload, dict) else type(payload).__name__
+        raise CheckpointError(f"checkpoint {path} holds {found!r}, expected a {kind!r} checkpoint")
+    return payload
+
+
+def load_state(module: torch.nn.Module | torch.optim.Optimizer, state: dict, what: str, path: str | Path) -> None:
+    """``module.load_state_dict(state)``, turning a mismatch into a :class:`CheckpointError`."""
+    try:
+        module.load_state_dict(state)
+    except (RuntimeError, KeyError, ValueError) as err:
+        raise CheckpointError(f"checkpoint {path}: the saved {what} does not fit this model ({err})") from None

@@ -1,0 +1,61 @@
+"""Navigation trials and their metrics (the paper's Table I, plus SPL and episode length)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+
+import numpy as np
+from tensordict import TensorDictBase
+from torchrl.envs import EnvBase
+
+from abn_torchrl.envs.home_nav import HomeNavEnv
+
+
+def base_env(env: EnvBase) -> HomeNavEnv:
+    """The :class:`HomeNavEnv` under any transforms."""
+    while not isinstance(env, HomeNavEnv):
+        env = env.base_env
+    return env
+
+
+def run_trial(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictBase], seed: int) -> dict:
+    """One episode from the episode seeded ``seed``; returns its outcome and trajectory."""
+    nav = base_env(env)
+    env.set_seed(seed)
+    rollout = env.rollout(nav.config.max_steps, policy, break_when_any_done=True)
+    episode = nav.episode
+    poses = np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
+    travelled = float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum())
+    return {
+        "seed": seed,
+        "layout": episode.world.layout.name,
+        "success": bool(rollout["next", "success"][-1]),
+        "collision": bool(rollout["next", "collision"].any()),
+        "final_distance_m": float(rollout["next", "goal_distance"][-1]),
+        "steps": len(rollout),
+        "path_length_m": float(np.linalg.norm(np.diff(episode.path, axis=0), axis=1).sum()),
+        "travelled_m": travelled,
+        "return": float(rollout["next", "reward"].sum()),
+        "trajectory": poses.tolist(),
+    }
+
+
+def run_trials(env: EnvBase, policy, seeds: Iterable[int]) -> list[dict]:
+    return [run_trial(env, policy, seed) for seed in seeds]
+
+
+def summarize(trials: list[dict]) -> dict:
+    """successes / N, mean final distance to the goal, collisions, SPL (Anderson et al. 2018, with
+    the RRT* path as the shortest path) and mean episode length."""
+    n = len(trials)
+    spl = [t["success"] * t["path_length_m"] / max(t["path_length_m"], t["travelled_m"], 1e-9) for t in trials]
+    return {
+        "trials": n,
+        "successes": sum(t["success"] for t in trials),
+        "success_rate": sum(t["success"] for t in trials) / n if n else math.nan,
+        "mean_final_distance_m": float(np.mean([t["final_distance_m"] for t in trials])) if n else math.nan,
+        "collisions": sum(t["collision"] for t in trials),
+        "spl": float(np.mean(spl)) if n else math.nan,
+        "mean_episode_length": float(np.mean([t["steps"] for t in trials])) if n else math.nan,
+    }

@@ -1,0 +1,264 @@
+"""``python -m abn_torchrl.train_dqn``: DQN on the home navigation env with torchrl collectors.
+
+Collect with epsilon-greedy -> store in the replay buffer -> sample -> DQNLoss -> optimiser and
+target update -> push weights to the workers; evaluate greedily on held-out episodes and
+checkpoint every N frames. ``resume=PATH`` (a checkpoint or run folder), or re-running in a run
+folder that has a checkpoint, continues where it stopped.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from functools import partial
+from pathlib import Path
+
+import hydra
+import numpy as np
+import torch
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+from tensordict.nn import TensorDictSequential
+from torchrl.collectors import Collector, MultiSyncCollector
+from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.envs import RewardSum
+from torchrl.modules import EGreedyModule
+from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
+from torchrl.record import CSVLogger, TensorboardLogger
+from tqdm import tqdm
+
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
+from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.envs import make_env
+from abn_torchrl.envs.evaluation import run_trials, summarize
+from abn_torchrl.envs.factory import split_env_config
+from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork, make_q_actor
+from abn_torchrl.record import plot_learning_curves, read_csv_scalars
+from abn_torchrl.transforms import SelectInput
+
+STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
+STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
+CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon", "eval_success_rate", "eval_spl"]
+
+
+def validate(cfg: DictConfig) -> None:
+    """Check every key before anything starts; one clear error naming the key."""
+    split_env_config(cfg.env)
+    t = cfg.train
+    for key in ("frames", "num_workers", "frames_per_batch", "buffer_size", "batch_size", "updates_per_batch",
+                "target_update_interval", "eval_every_frames", "eval_episodes", "checkpoint_every_frames",
+                "torch_threads", "eps_frames"):  # fmt: skip
+        require_positive_int(t[key], f"train.{key}")
+    for key in ("lr", "grad_clip", "soft_update_tau"):
+        if not t[key] > 0:
+            raise ConfigError(f"train.{key} must be positive, got {t[key]!r}")
+    if not 0 < t.gamma < 1:
+        raise ConfigError(f"train.gamma must be in (0, 1), got {t.gamma!r}")
+    if t.buffer_size < t.batch_size:
+        raise ConfigError(f"train.buffer_size ({t.buffer_size}) must be at least train.batch_size ({t.batch_size})")
+    if t.learning_starts < t.batch_size:
+        raise ConfigError(f"train.learning_starts ({t.learning_starts}) must be at least train.batch_size")
+    if not 0 <= t.eps_end <= t.eps_init <= 1:
+        raise ConfigError(f"need 0 <= train.eps_end <= train.eps_init <= 1, got {t.eps_end}, {t.eps_init}")
+    if t.frames_per_batch % t.num_workers:
+        raise ConfigError(f"train.frames_per_batch ({t.frames_per_batch}) must divide by train.num_workers")
+    require_choices([t.loss], ["l2", "smooth_l1", "l1"], "train.loss")
+    require_choices([t.target_update], ["hard", "soft"], "train.target_update")
+    require_choices([t.logger], ["csv", "tensorboard"], "train.logger")
+    if not 0 <= cfg.seed < cfg.eval_seed - t.num_workers:
+        raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - num_workers): training seeds stay disjoint "
+                          f"from the evaluation seeds starting at eval_seed ({cfg.eval_seed})")  # fmt: skip
+    for key in ("channels",):
+        for width in cfg.model[key]:
+            require_positive_int(width, f"model.{key}")
+
+
+def build_network(cfg: DictConfig) -> NavQNetwork:
+    """The Q-network for ``cfg.env.input`` and ``cfg.model``."""
+    env_config, transform = split_env_config(cfg.env)
+    return NavQNetwork(
+        in_channels=SelectInput(transform["input"]).channels,
+        channels=tuple(cfg.model.channels),
+        subgoal_channels=cfg.model.subgoal_channels,
+        hidden=cfg.model.hidden,
+        image_size=env_config.image_size,
+    )
+
+
+def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = None):
+    """The collector's env: ``make_env`` plus an episode-return counter. Runs in each worker, so it
+    also sets that process's torch threads (the policy forward there must not oversubscribe)."""
+    torch.set_num_threads(torch_threads)
+    env = make_env(env_cfg, seed=seed)
+    env.append_transform(RewardSum())
+    return env
+
+
+def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
+    """The greedy Q-value actor and the training config stored in a ``dqn`` checkpoint."""
+    state = load_checkpoint(path, "dqn")
+    cfg = OmegaConf.create(state["config"])
+    actor = make_q_actor(build_network(cfg))
+    loss = DQNLoss(actor, delay_value=True)
+    load_state(loss, state["loss"], "network", path)
+    actor.eval()
+    return actor, cfg
+
+
+def resolve_resume(cfg: DictConfig, run_dir: Path) -> Path | None:
+    if cfg.resume:
+        return Path(cfg.resume)
+    own = run_dir / "checkpoints" / "dqn.pt"
+    return own if own.is_file() else None
+
+
+def make_logger(cfg: DictConfig, run_dir: Path):
+    if cfg.train.logger == "tensorboard":
+        return TensorboardLogger(exp_name="dqn", log_dir=str(run_dir / "logs"))
+    return CSVLogger(exp_name="dqn", log_dir=str(run_dir / "logs"))
+
+
+def train(cfg: DictConfig, run_dir: Path) -> dict:
+    """Train (or resume) a DQN; returns the final summary written to ``train.json``."""
+    torch.set_num_threads(cfg.train.torch_threads)
+    torch.manual_seed(cfg.seed)
+    t = cfg.train
+    env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
+    network = build_network(cfg)
+    actor = make_q_actor(network)
+    egreedy = EGreedyModule(actor.spec, eps_init=t.eps_init, eps_end=t.eps_end, annealing_num_steps=t.eps_frames)
+    explore = TensorDictSequential(actor, egreedy)
+    loss = DQNLoss(actor, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn)
+    loss.make_value_estimator(gamma=t.gamma)
+    if t.target_update == "hard":
+        target = HardUpdate(loss, value_network_update_interval=t.target_update_interval)
+    else:
+        target = SoftUpdate(loss, tau=t.soft_update_tau)
+    optimizer = torch.optim.Adam(loss.parameters(), lr=t.lr)
+    buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
+
+    frames, updates, wall = 0, 0, 0.0
+    resume = resolve_resume(cfg, run_dir)
+    if resume is not None:
+        state = load_checkpoint(resume, "dqn")
+        load_state(loss, state["loss"], "network and target network", resume)
+        load_state(optimizer, state["optimizer"], "optimiser", resume)
+        load_state(egreedy, state["egreedy"], "exploration state", resume)
+        frames, updates, wall = state["frames"], state["updates"], state["wall_time_s"]
+        torch.set_rng_state(state["torch_rng"])
+        print(f"resuming from {resume} at {frames} frames")
+    if frames >= t.frames:
+        print(f"already trained for {frames} frames (train.frames={t.frames})")
+
+    eval_env = make_env(env_cfg)
+    eval_seeds = [cfg.eval_seed + i for i in range(t.eval_episodes)]
+    logger = make_logger(cfg, run_dir)
+
+    def checkpoint() -> None:
+        save_checkpoint(run_dir / "checkpoints" / "dqn.pt", {
+            "kind": "dqn", "loss": loss.state_dict(), "optimizer": optimizer.state_dict(),
+            "egreedy": egreedy.state_dict(), "frames": frames, "updates": updates, "wall_time_s": wall,
+            "torch_rng": torch.get_rng_state(), "config": OmegaConf.to_container(cfg, resolve=True),
+        })  # fmt: skip
+
+    def evaluate() -> dict:
+        with torch.no_grad():
+            metrics = summarize(run_trials(eval_env, actor, eval_seeds))
+        logger.log_scalar("eval_success_rate", metrics["success_rate"], step=frames)
+        logger.log_scalar("eval_spl", metrics["spl"], step=frames)
+        logger.log_scalar("eval_collisions", metrics["collisions"], step=frames)
+        return metrics
+
+    remaining = t.frames - frames
+    collector = None
+    if remaining > 0:
+        env_fn = partial(make_training_env, env_cfg, t.torch_threads)
+        if t.num_workers == 1:
+            collector = Collector(
+                env_fn,
+                explore,
+                frames_per_batch=t.frames_per_batch,
+                total_frames=remaining,
+                auto_register_policy_transforms=False,
+            )
+        else:
+            collector = MultiSyncCollector(
+                [env_fn] * t.num_workers,
+                explore,
+                frames_per_batch=t.frames_per_batch,
+                total_frames=remaining,
+                auto_register_policy_transforms=False,
+            )
+        collector.set_seed(cfg.seed + frames)  # a resumed run draws fresh training episodes
+
+    recent_success, recent_return, eval_metrics = [], [], {}
+    progress = tqdm(total=t.frames, initial=frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
+    next_eval = (frames // t.eval_every_frames + 1) * t.eval_every_frames
+    next_checkpoint = (frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
+    started = time.perf_counter() - wall
+    for batch in collector or []:
+        batch = batch.reshape(-1)
+        frames += batch.numel()
+        buffer.extend(batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS]))
+        egreedy.step(batch.numel())
+        done = batch["next", "done"].squeeze(-1)
+        recent_success = (recent_success + batch["next", "success"][done].squeeze(-1).tolist())[-100:]
+        recent_return = (recent_return + batch["next", "episode_reward"][done].squeeze(-1).tolist())[-100:]
+
+        if frames >= t.learning_starts:
+            for _ in range(t.updates_per_batch):
+                loss_td = loss(buffer.sample())
+                optimizer.zero_grad()
+                loss_td["loss"].backward()
+                torch.nn.utils.clip_grad_norm_(loss.parameters(), t.grad_clip)
+                optimizer.step()
+                target.step()
+                updates += 1
+            logger.log_scalar("train_loss", loss_td["loss"].item(), step=frames)
+        collector.update_policy_weights_()
+
+        wall = time.perf_counter() - started
+        if recent_success and done.any():
+            logger.log_scalar("train_success_rate", float(np.mean(recent_success)), step=frames)
+            logger.log_scalar("train_episode_return", float(np.mean(recent_return)), step=frames)
+        logger.log_scalar("epsilon", egreedy.eps.item(), step=frames)
+        if frames >= next_eval:
+            eval_metrics = evaluate()
+            next_eval += t.eval_every_frames
+        if frames >= next_checkpoint:
+            checkpoint()
+            next_checkpoint += t.checkpoint_every_frames
+        progress.update(batch.numel())
+        progress.set_postfix(
+            eps=f"{egreedy.eps.item():.2f}",
+            success=f"{np.mean(recent_success):.2f}" if recent_success else "-",
+            eval=f"{eval_metrics.get('success_rate', float('nan')):.2f}",
+            fps=f"{frames / max(wall, 1e-9):.0f}",
+        )
+    progress.close()
+    if collector is not None:
+        collector.shutdown()
+    eval_metrics = evaluate()
+    checkpoint()
+    plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
+                         title=f"DQN, input {cfg.env.input}")  # fmt: skip
+    summary = {"frames": frames, "updates": updates, "wall_time_s": wall, "eval": eval_metrics,
+               "checkpoint": str(run_dir / "checkpoints" / "dqn.pt")}  # fmt: skip
+    (run_dir / "train.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+@hydra.main(config_path="../conf", config_name="train_dqn", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    validate(cfg)
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    try:
+        summary = train(cfg, run_dir)
+    except CheckpointError as err:
+        raise SystemExit(f"error: {err}") from None
+    print(f"trained {summary['frames']} frames in {summary['wall_time_s']:.0f} s; "
+          f"eval success {summary['eval']['successes']}/{summary['eval']['trials']}; run folder {run_dir}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

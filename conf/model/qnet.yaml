@@ -1,0 +1,4 @@
+# NavQNetwork: conv trunk (5x5/2, 3x3/2, 3x3/2) -> + sub-goal maps (1x1 conv + sigmoid) -> conv + FC head
+channels: [16, 32, 32]
+subgoal_channels: 8
+hidden: 128

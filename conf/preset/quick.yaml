@@ -1,0 +1,12 @@
+# @package _global_
+# The whole pipeline in <= 15 minutes on 2 CPUs (what `make run` uses): a short DQN training.
+train:
+  frames: 60000
+  eps_frames: 30000
+  eval_every_frames: 20000
+  checkpoint_every_frames: 20000
+  eval_episodes: 5
+evaluate:
+  trials: 20
+tour:
+  seeds: [0]

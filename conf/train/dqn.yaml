@@ -1,0 +1,27 @@
+# DQN training (python -m abn_torchrl.train_dqn). Frames are env steps summed over workers.
+frames: 300000
+num_workers: 2               # MultiSyncCollector worker processes; 1 = in-process Collector
+frames_per_batch: 64         # collected per iteration, over all workers
+buffer_size: 10000           # the paper's replay buffer of 1e4 transitions
+batch_size: 64
+learning_starts: 2000        # frames collected before the first update
+updates_per_batch: 2         # optimiser steps per collected batch
+lr: 5.0e-4
+gamma: 0.99
+double_dqn: true
+loss: smooth_l1              # l2 | smooth_l1 | l1
+target_update: hard          # hard | soft
+target_update_interval: 500  # optimiser steps between hard target copies
+soft_update_tau: 0.005
+grad_clip: 10.0
+# The paper: "epsilon is linearly decreased from 0.1 to 0.9 until 8e4 episodes". Read as the
+# greedy probability rising from 0.1 to 0.9, i.e. the exploration epsilon falling 0.9 -> 0.1
+# (see docs/dqn.md); annealed over frames here.
+eps_init: 0.9
+eps_end: 0.1
+eps_frames: 100000
+eval_every_frames: 25000
+eval_episodes: 10
+checkpoint_every_frames: 25000
+logger: csv                  # csv | tensorboard
+torch_threads: 1             # per process; 2 CPUs are shared with the collector workers

@@ -1,0 +1,60 @@
+"""NavQNetwork: shapes, the sub-goal injection, the exposed parts and the torchrl actor."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from tensordict import TensorDict
+
+from abn_torchrl.modules import NavQNetwork, SubgoalMaps, make_q_actor
+
+
+@pytest.fixture
+def net() -> NavQNetwork:
+    torch.manual_seed(0)
+    return NavQNetwork(in_channels=3, channels=(8, 16, 16), subgoal_channels=4, hidden=32, image_size=32)
+
+
+def test_output_shape_for_single_and_batched_inputs(net):
+    assert net(torch.rand(3, 32, 32), torch.rand(2)).shape == (3,)
+    assert net(torch.rand(5, 3, 32, 32), torch.rand(5, 2)).shape == (5, 3)
+    assert net(torch.rand(2, 4, 3, 32, 32), torch.rand(2, 4, 2)).shape == (2, 4, 3)
+
+
+def test_features_are_conv_maps_plus_constant_subgoal_maps(net):
+    features = net.features(torch.rand(5, 3, 32, 32), torch.rand(5, 2))
+    assert features.shape == (5, 16 + 4, 4, 4) and net.feature_size == (4, 4)
+    maps = features[:, 16:]
+    assert ((maps > 0) & (maps < 1)).all()  # sigmoid range
+    assert torch.allclose(maps, maps[..., :1, :1].expand_as(maps))  # a scalar per map, broadcast
+
+
+def test_head_on_features_equals_forward(net):
+    image, subgoal = torch.rand(4, 3, 32, 32), torch.rand(4, 2)
+    torch.testing.assert_close(net.q_values(net.features(image, subgoal)), net(image, subgoal))
+
+
+def test_changing_only_the_subgoal_changes_the_q_values(net):
+    image = torch.rand(1, 3, 32, 32)
+    left, right = net(image, torch.tensor([[0.5, 0.5]])), net(image, torch.tensor([[-0.5, 0.5]]))
+    assert not torch.allclose(left, right)
+    conv_left = net.features(image, torch.tensor([[0.5, 0.5]]))[:, :16]
+    conv_right = net.features(image, torch.tensor([[-0.5, 0.5]]))[:, :16]
+    torch.testing.assert_close(conv_left, conv_right)  # the image path does not see the sub-goal
+
+
+def test_subgoal_maps_match_a_1x1_convolution_by_hand():
+    maps = SubgoalMaps(2, 3)
+    scalars = torch.tensor([[0.3, -0.7]])
+    out = maps(scalars, (2, 5))
+    expected = torch.sigmoid(scalars @ maps.conv.weight[:, :, 0, 0].T + maps.conv.bias)
+    assert out.shape == (1, 3, 2, 5)
+    torch.testing.assert_close(out[0, :, 1, 4], expected[0])
+
+
+def test_actor_writes_greedy_action_and_action_values(net):
+    actor = make_q_actor(net)
+    td = actor(TensorDict({"image": torch.rand(6, 3, 32, 32), "subgoal_features": torch.rand(6, 2)}, [6]))
+    assert td["action_value"].shape == (6, 3)
+    assert torch.equal(td["action"], td["action_value"].argmax(-1))
+    assert td["action"].dtype == torch.int64

@@ -1,0 +1,131 @@
+"""DQN training: smoke runs with 1 and 2 workers, checkpoints and resume, config validation, learning."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+import yaml
+
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
+from abn_torchrl.config import ConfigError
+from abn_torchrl.envs import make_env
+from abn_torchrl.envs.evaluation import run_trials, summarize
+from abn_torchrl.train_dqn import load_dqn, train, validate
+
+TINY = [
+    "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
+    "model.channels=[8,16,16]", "model.hidden=32", "train.frames_per_batch=32", "train.batch_size=16",
+    "train.learning_starts=64", "train.eval_episodes=2", "train.eval_every_frames=100000",
+    "train.checkpoint_every_frames=100000",
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("workers", [1, pytest.param(2, marks=pytest.mark.slow)])
+def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, workers):
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=192", f"train.num_workers={workers}"])
+    validate(cfg)
+    summary = train(cfg, tmp_path)
+    assert summary["frames"] == 192 and summary["updates"] > 0
+    actor, saved_cfg = load_dqn(tmp_path / "checkpoints" / "dqn.pt")
+    assert saved_cfg.train.num_workers == workers
+    assert (tmp_path / "learning_curves.png").stat().st_size > 0
+    assert (tmp_path / "train.json").is_file()
+    env = make_env(dict(saved_cfg.env))
+    td = actor(env.reset())
+    assert td["action"].item() in (0, 1, 2)
+
+
+def test_resume_continues_frames_optimiser_and_exploration(compose_config, tmp_path):
+    first = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1"])
+    train(first, tmp_path)
+    before = load_checkpoint(tmp_path, "dqn")
+    second = compose_config("train_dqn", [*TINY, "train.frames=256", "train.num_workers=1"])
+    summary = train(second, tmp_path)  # same run folder: resumes from its checkpoint
+    after = load_checkpoint(tmp_path, "dqn")
+    assert before["frames"] == 128 and summary["frames"] == after["frames"] == 256
+    assert after["updates"] > before["updates"]
+    step_before = before["optimizer"]["state"][0]["step"].item()
+    assert after["optimizer"]["state"][0]["step"].item() == step_before + (after["updates"] - before["updates"])
+    assert after["egreedy"]["eps"] < before["egreedy"]["eps"]
+    loss_csv = (tmp_path / "logs" / "dqn" / "scalars" / "train_loss.csv").read_text().splitlines()
+    steps = [int(float(line.split(",")[0])) for line in loss_csv]
+    assert min(steps) <= 128 < max(steps) == 256  # one curve across both runs
+
+
+def test_corrupt_and_mismatched_checkpoints_give_clear_errors(compose_config, tmp_path):
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(CheckpointError, match="not a readable checkpoint"):
+        load_dqn(bad)
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_dqn(tmp_path / "missing.pt")
+    run = tmp_path / "run"
+    train(compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"]), run)
+    wider = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1", "model.hidden=64",
+                                         f"resume={run}"])  # fmt: skip
+    with pytest.raises(CheckpointError, match="does not fit this model"):
+        train(wider, tmp_path / "other")
+
+
+def test_loss_decreases_on_a_fixed_batch(compose_config):
+    from torchrl.objectives import DQNLoss
+
+    from abn_torchrl.modules import make_q_actor
+    from abn_torchrl.train_dqn import build_network
+
+    torch.manual_seed(0)
+    cfg = compose_config("train_dqn", TINY)
+    actor = make_q_actor(build_network(cfg))
+    loss = DQNLoss(actor, loss_function="l2", delay_value=True)
+    loss.make_value_estimator(gamma=0.99)
+    env = make_env(dict(cfg.env), seed=0)
+    batch = env.rollout(32, break_when_any_done=False)
+    optimizer = torch.optim.Adam(loss.parameters(), lr=1e-3)
+    values = []
+    for _ in range(60):
+        out = loss(batch.clone())
+        optimizer.zero_grad()
+        out["loss"].backward()
+        optimizer.step()
+        values.append(out["loss"].item())
+    assert values[-1] < 0.5 * values[0]
+
+
+@pytest.mark.parametrize(
+    ("override", "key"),
+    [
+        ("env.input=thermal", "env.input"),
+        ("train.lr=-0.001", "train.lr"),
+        ("train.buffer_size=8", "train.buffer_size"),
+        ("train.gamma=1.5", "train.gamma"),
+        ("train.num_workers=0", "train.num_workers"),
+        ("train.loss=huber", "train.loss"),
+        ("train.eps_init=0.05", "train.eps_end"),
+        ("seed=999999", "eval_seed"),
+        ("env.image_size=0", "env.image_size"),
+    ],
+)
+def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):
+    with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
+        validate(compose_config("train_dqn", [override]))
+
+
+@pytest.mark.slow
+def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path):
+    layout = tmp_path / "goal_ahead.yaml"
+    layout.write_text(yaml.safe_dump({"name": "goal_ahead", "size": [5.0, 5.0], "start": [1.0, 2.5, 0.0],
+                                      "goal": [4.0, 2.5]}))  # fmt: skip
+    overrides = [
+        f"env.layout=[{layout}]", "env.image_size=16", "env.max_steps=40", "model.channels=[8,16,16]",
+        "model.hidden=32", "train.frames=8000", "train.num_workers=1", "train.frames_per_batch=32",
+        "train.batch_size=32", "train.learning_starts=256", "train.updates_per_batch=8", "train.lr=1e-3",
+        "train.loss=l2", "train.eps_frames=4000", "train.eps_init=1.0", "train.eps_end=0.05",
+        "train.target_update_interval=50", "train.eval_episodes=5", "train.eval_every_frames=100000",
+        "train.checkpoint_every_frames=100000",
+    ]  # fmt: skip
+    cfg = compose_config("train_dqn", overrides)
+    env = make_env(dict(cfg.env))
+    random_rate = summarize(run_trials(env, None, range(1000, 1020)))["success_rate"]
+    summary = train(cfg, tmp_path)
+    assert random_rate <= 0.2
+    assert summary["eval"]["success_rate"] >= 0.8, summary
