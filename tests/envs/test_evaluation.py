@@ -1,0 +1,41 @@
+"""Navigation trials and metrics: determinism for a seed, and the metric arithmetic."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from abn_torchrl.envs import make_env
+from abn_torchrl.envs.evaluation import run_trials, summarize
+from abn_torchrl.modules import NavQNetwork, make_q_actor
+
+ENV = {"input": "semantic", "layout": ["living_room", "bedroom_corridor"], "image_size": 16, "max_steps": 30}
+
+
+def test_trials_are_deterministic_for_a_seed():
+    torch.manual_seed(0)
+    actor = make_q_actor(NavQNetwork(3, channels=(8, 8, 8), hidden=16, image_size=16))
+    env = make_env(ENV)
+    with torch.no_grad():
+        first = run_trials(env, actor, range(100, 104))
+        second = run_trials(make_env(ENV), actor, range(100, 104))
+    assert first == second
+    assert summarize(first) == summarize(second)
+    assert {t["layout"] for t in first} <= {"living_room", "bedroom_corridor"}
+
+
+def test_summary_metrics_by_hand():
+    trials = [
+        {"success": True, "collision": False, "final_distance_m": 0.3, "steps": 20, "path_length_m": 4.0,
+         "travelled_m": 5.0},
+        {"success": False, "collision": True, "final_distance_m": 2.0, "steps": 7, "path_length_m": 3.0,
+         "travelled_m": 1.0},
+        {"success": True, "collision": False, "final_distance_m": 0.4, "steps": 9, "path_length_m": 2.0,
+         "travelled_m": 1.9},
+    ]  # fmt: skip
+    metrics = summarize(trials)
+    assert metrics["trials"] == 3 and metrics["successes"] == 2 and metrics["collisions"] == 1
+    assert metrics["success_rate"] == pytest.approx(2 / 3)
+    assert metrics["mean_final_distance_m"] == pytest.approx(0.9)
+    assert metrics["spl"] == pytest.approx((4.0 / 5.0 + 0.0 + 2.0 / 2.0) / 3)  # l / max(p, l) per success
+    assert metrics["mean_episode_length"] == pytest.approx(12.0)
