@@ -21,6 +21,7 @@ from tqdm import tqdm
 
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import HomeNavEnv, follow_episode
+from abn_torchrl.envs.evaluation import trial_record
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.evaluate import evaluate_checkpoint, write_navigation
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
@@ -83,15 +84,8 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
             },
             column_titles=[f"step {i}" for i in picks],
         )
-        stats[f"{name}/seed{seed}"] = {
-            "steps": len(rollout),
-            "success": bool(rollout["next", "success"][-1]),
-            "collision": bool(rollout["next", "collision"].any()),
-            "return": float(rollout["next", "reward"].sum()),
-            "path_length_m": float(np.linalg.norm(np.diff(episode.path, axis=0), axis=1).sum()),
-            "subgoals": len(episode.subgoals),
-            "final_goal_distance_m": float(rollout["next", "goal_distance"][-1]),
-        }
+        record = trial_record(env, rollout, seed)
+        stats[f"{name}/seed{seed}"] = {key: value for key, value in record.items() if key != "trajectory"}
         env.close()
     (run_dir / "tour.json").write_text(json.dumps(stats, indent=2))
     return stats

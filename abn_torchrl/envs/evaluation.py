@@ -19,12 +19,15 @@ def base_env(env: EnvBase) -> HomeNavEnv:
     return env
 
 
-def run_trial(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictBase], seed: int) -> dict:
-    """One episode from the episode seeded ``seed``; returns its outcome and trajectory."""
-    nav = base_env(env)
+def rollout_episode(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictBase] | None, seed: int):
+    """Reset ``env`` to the episode seeded ``seed`` and run ``policy`` until the episode ends."""
     env.set_seed(seed)
-    rollout = env.rollout(nav.config.max_steps, policy, break_when_any_done=True)
-    episode = nav.episode
+    return env.rollout(base_env(env).config.max_steps, policy, break_when_any_done=True)
+
+
+def trial_record(env: EnvBase, rollout: TensorDictBase, seed: int) -> dict:
+    """Outcome and trajectory of the episode ``env`` just ran as ``rollout``."""
+    episode = base_env(env).episode
     poses = np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
     travelled = float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum())
     return {
@@ -39,6 +42,11 @@ def run_trial(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictBase], 
         "return": float(rollout["next", "reward"].sum()),
         "trajectory": poses.tolist(),
     }
+
+
+def run_trial(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictBase] | None, seed: int) -> dict:
+    """One episode from the episode seeded ``seed``; returns its outcome and trajectory."""
+    return trial_record(env, rollout_episode(env, policy, seed), seed)
 
 
 def run_trials(env: EnvBase, policy, seeds: Iterable[int]) -> list[dict]:

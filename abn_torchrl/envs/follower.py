@@ -7,6 +7,7 @@ import math
 import torch
 from tensordict import TensorDictBase
 
+from abn_torchrl.envs.evaluation import base_env, rollout_episode
 from abn_torchrl.envs.home_nav import FORWARD, TURN_LEFT, TURN_RIGHT
 
 
@@ -26,8 +27,6 @@ class SubgoalFollower:
         return tensordict
 
 
-def follow_episode(env, seed: int, tolerance_deg: float | None = None) -> TensorDictBase:
-    """Reset ``env`` with ``seed`` and drive the follower until the episode ends; returns the rollout."""
-    env.set_seed(seed)
-    policy = SubgoalFollower(env.config.turn_deg / 2 if tolerance_deg is None else tolerance_deg)
-    return env.rollout(env.config.max_steps, policy, break_when_any_done=True)
+def follow_episode(env, seed: int) -> TensorDictBase:
+    """Drive the follower (tolerance: half the turn angle) through the episode seeded ``seed``."""
+    return rollout_episode(env, SubgoalFollower(base_env(env).config.turn_deg / 2), seed)
