@@ -94,15 +94,19 @@ def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = 
     return env
 
 
-def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
-    """The greedy Q-value actor and the training config stored in a ``dqn`` checkpoint."""
+def load_dqn_network(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
+    """The trained Q-network (eval mode) and the training config stored in a ``dqn`` checkpoint."""
     state = load_checkpoint(path, "dqn")
     cfg = OmegaConf.create(state["config"])
-    actor = make_q_actor(build_network(cfg))
-    loss = DQNLoss(actor, delay_value=True)
-    load_state(loss, state["loss"], "network", path)
-    actor.eval()
-    return actor, cfg
+    network = build_network(cfg)
+    load_state(DQNLoss(make_q_actor(network), delay_value=True), state["loss"], "network", path)
+    return network.eval(), cfg
+
+
+def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
+    """The greedy Q-value actor and the training config stored in a ``dqn`` checkpoint."""
+    network, cfg = load_dqn_network(path)
+    return make_q_actor(network).eval(), cfg
 
 
 def resolve_resume(cfg: DictConfig, run_dir: Path) -> Path | None:
@@ -137,7 +141,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     optimizer = torch.optim.Adam(loss.parameters(), lr=t.lr)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
 
-    frames, updates, wall = 0, 0, 0.0
+    frames, updates, wall, best = 0, 0, 0.0, {"success_rate": -1.0, "frames": 0}
     resume = resolve_resume(cfg, run_dir)
     if resume is not None:
         state = load_checkpoint(resume, "dqn")
@@ -145,6 +149,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         load_state(optimizer, state["optimizer"], "optimiser", resume)
         load_state(egreedy, state["egreedy"], "exploration state", resume)
         frames, updates, wall = state["frames"], state["updates"], state["wall_time_s"]
+        best = state.get("best", best)
         torch.set_rng_state(state["torch_rng"])
         print(f"resuming from {resume} at {frames} frames")
     if frames >= t.frames:
@@ -154,19 +159,23 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     eval_seeds = [cfg.eval_seed + i for i in range(t.eval_episodes)]
     logger = make_logger(cfg, run_dir)
 
-    def checkpoint() -> None:
-        save_checkpoint(run_dir / "checkpoints" / "dqn.pt", {
+    def checkpoint(name: str = "dqn.pt") -> None:
+        save_checkpoint(run_dir / "checkpoints" / name, {
             "kind": "dqn", "loss": loss.state_dict(), "optimizer": optimizer.state_dict(),
             "egreedy": egreedy.state_dict(), "frames": frames, "updates": updates, "wall_time_s": wall,
-            "torch_rng": torch.get_rng_state(), "config": OmegaConf.to_container(cfg, resolve=True),
+            "best": best, "torch_rng": torch.get_rng_state(), "config": OmegaConf.to_container(cfg, resolve=True),
         })  # fmt: skip
 
     def evaluate() -> dict:
+        """Greedy trials on the fixed evaluation seeds; the best agent so far is kept as best.pt."""
         with torch.no_grad():
             metrics = summarize(run_trials(eval_env, actor, eval_seeds))
         logger.log_scalar("eval_success_rate", metrics["success_rate"], step=frames)
         logger.log_scalar("eval_spl", metrics["spl"], step=frames)
         logger.log_scalar("eval_collisions", metrics["collisions"], step=frames)
+        if metrics["success_rate"] > best["success_rate"]:
+            best.update(success_rate=metrics["success_rate"], frames=frames, wall_time_s=wall)
+            checkpoint("best.pt")
         return metrics
 
     remaining = t.frames - frames
@@ -242,8 +251,9 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     checkpoint()
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
-    summary = {"frames": frames, "updates": updates, "wall_time_s": wall, "eval": eval_metrics,
-               "checkpoint": str(run_dir / "checkpoints" / "dqn.pt")}  # fmt: skip
+    summary = {"frames": frames, "updates": updates, "wall_time_s": wall, "eval": eval_metrics, "best": best,
+               "checkpoint": str(run_dir / "checkpoints" / "dqn.pt"),
+               "best_checkpoint": str(run_dir / "checkpoints" / "best.pt")}  # fmt: skip
     (run_dir / "train.json").write_text(json.dumps(summary, indent=2))
     return summary
 

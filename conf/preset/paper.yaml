@@ -8,3 +8,7 @@ train:
   eval_episodes: 10
 evaluate:
   trials: 50
+distill:
+  frames: 20000
+  epochs: 100
+  milestones: [50, 75]

@@ -10,3 +10,7 @@ evaluate:
   trials: 20
 tour:
   seeds: [0]
+distill:
+  frames: 5000
+  epochs: 20
+  milestones: [10, 15]

@@ -1,0 +1,103 @@
+"""The attention branch on a frozen DQN, and the explained policy (action and map in one forward)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import torch
+import torch.nn.functional as F
+from tensordict.nn import TensorDictModule
+from torch import nn
+
+from abn_torchrl.modules.q_network import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork
+
+MAP_VARIANTS = ("mean", "action")
+
+
+class AttentionBranch(nn.Module):
+    """Conv layers (batch norm, ReLU) on the DQN's feature map ending in one channel per action;
+    global average pooling gives the action logits. The attention map is the mean of those k
+    channels (the paper's choice), or the channel of the chosen action.
+
+    Args:
+        in_channels: channels of the DQN feature map (conv features + sub-goal maps).
+        n_actions: k, the number of actions.
+        hidden: widths of the 3x3 conv layers before the final 1x1 conv to k channels.
+    """
+
+    def __init__(self, in_channels: int, n_actions: int = 3, hidden: Sequence[int] = (64, 64)) -> None:
+        super().__init__()
+        layers, previous = [], in_channels
+        for width in hidden:
+            layers += [nn.Conv2d(previous, width, 3, padding=1), nn.BatchNorm2d(width), nn.ReLU()]
+            previous = width
+        layers += [nn.Conv2d(previous, n_actions, 1), nn.BatchNorm2d(n_actions), nn.ReLU()]
+        self.layers = nn.Sequential(*layers)
+
+    def forward(self, features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """``features`` (..., C, h, w) -> (logits (..., k), action maps (..., k, h, w))."""
+        batch = features.shape[:-3]
+        maps = self.layers(features.reshape(-1, *features.shape[-3:]))
+        logits = maps.mean(dim=(-2, -1))
+        return logits.reshape(*batch, -1), maps.reshape(*batch, *maps.shape[-3:])
+
+
+def attention_map(action_maps: torch.Tensor, variant: str = "mean", action: torch.Tensor | None = None) -> torch.Tensor:
+    """The raw (h, w) attention map: mean over the k action channels, or the ``action`` channel."""
+    if variant == "mean":
+        return action_maps.mean(dim=-3)
+    if variant == "action":
+        if action is None:
+            raise ValueError("the 'action' map variant needs the chosen action")
+        index = action.long()[..., None, None, None].expand(*action.shape, 1, *action_maps.shape[-2:])
+        return action_maps.gather(-3, index).squeeze(-3)
+    raise ValueError(f"map variant must be one of {MAP_VARIANTS}, got {variant!r}")
+
+
+def upsample(raw_map: torch.Tensor, size: int) -> torch.Tensor:
+    """Bilinear upsampling of (..., h, w) maps to (..., size, size)."""
+    batch = raw_map.shape[:-2]
+    flat = raw_map.reshape(-1, 1, *raw_map.shape[-2:])
+    up = F.interpolate(flat, size=(size, size), mode="bilinear", align_corners=False)
+    return up.reshape(*batch, size, size)
+
+
+class ExplainedQNetwork(nn.Module):
+    """The frozen DQN and its attention branch in one forward pass.
+
+    Returns the DQN's ``action_value`` and greedy ``action`` (exactly the DQN's), its
+    ``chosen_action_value``, the branch's ``attention_logits`` and ``attention_probs``, the raw
+    ``attention_map_raw`` (h x w) and ``attention_map`` upsampled to the input size.
+    """
+
+    def __init__(self, dqn: NavQNetwork, branch: AttentionBranch, variant: str = "mean") -> None:
+        super().__init__()
+        if variant not in MAP_VARIANTS:
+            raise ValueError(f"map variant must be one of {MAP_VARIANTS}, got {variant!r}")
+        self.dqn, self.branch, self.variant = dqn, branch, variant
+        for parameter in dqn.parameters():
+            parameter.requires_grad_(False)
+
+    def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        features = self.dqn.features(image, subgoal)
+        q_values = self.dqn.q_values(features)
+        action = q_values.argmax(-1)
+        logits, action_maps = self.branch(features)
+        raw = attention_map(action_maps, self.variant, action)
+        chosen = q_values.gather(-1, action[..., None])
+        return q_values, action, chosen, logits, logits.softmax(-1), raw, upsample(raw, image.shape[-1])
+
+
+EXPLAINED_OUT_KEYS = [
+    "action_value", "action", "chosen_action_value", "attention_logits", "attention_probs", "attention_map_raw",
+    "attention_map",
+]  # fmt: skip
+
+
+def make_explained_policy(dqn: NavQNetwork, branch: AttentionBranch, variant: str = "mean") -> TensorDictModule:
+    """A TensorDictModule (``image``, ``subgoal_features`` -> :data:`EXPLAINED_OUT_KEYS`), in eval
+    mode, usable as the policy of ``env.rollout`` and torchrl collectors."""
+    module = TensorDictModule(
+        ExplainedQNetwork(dqn, branch, variant), in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=EXPLAINED_OUT_KEYS
+    )
+    return module.eval()
