@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 from hydra import compose, initialize_config_dir
 
-CONF_DIR = str(Path(__file__).resolve().parents[1] / "conf")
+from abn_torchrl.config import CONF_DIR
 
 
 @pytest.fixture
@@ -15,7 +13,7 @@ def compose_config():
     """``compose_config("train_dqn", ["train.frames=300", ...])`` -> the composed DictConfig."""
 
     def _compose(name: str, overrides: list[str]):
-        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
             return compose(config_name=name, overrides=overrides)
 
     return _compose

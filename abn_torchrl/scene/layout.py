@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from abn_torchrl.config import CONF_DIR
 from abn_torchrl.scene.furniture import KINDS, Part, furniture_parts
 from abn_torchrl.scene.geometry import Footprints, rect_corners, rects_overlap
 
-SCENE_DIR = Path(__file__).resolve().parents[2] / "conf" / "scene"
+SCENE_DIR = CONF_DIR / "scene"
 DOOR_HEIGHT = 2.05
 
 

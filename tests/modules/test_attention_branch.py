@@ -1,0 +1,73 @@
+"""The attention branch and the explained policy: shapes, map range, and exactly the DQN's actions."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.collectors import Collector
+
+from abn_torchrl.envs import make_env
+from abn_torchrl.modules import AttentionBranch, NavQNetwork, attention_map, make_explained_policy
+
+ENV = {"input": "semantic", "layout": ["living_room"], "image_size": 32, "max_steps": 30}
+
+
+@pytest.fixture
+def parts():
+    torch.manual_seed(0)
+    dqn = NavQNetwork(3, channels=(8, 16, 16), subgoal_channels=4, hidden=32, image_size=32).eval()
+    return dqn, AttentionBranch(dqn.feature_channels, hidden=(16,)).eval()
+
+
+def test_branch_outputs_logits_and_non_negative_action_maps(parts):
+    dqn, branch = parts
+    features = dqn.features(torch.rand(5, 3, 32, 32), torch.rand(5, 2))
+    logits, maps = branch(features)
+    assert logits.shape == (5, 3) and maps.shape == (5, 3, 4, 4)
+    assert (maps >= 0).all()
+    torch.testing.assert_close(logits, maps.mean(dim=(-2, -1)))  # global average pooling
+
+
+def test_map_variants(parts):
+    _, branch = parts
+    maps = torch.rand(4, 3, 2, 2)
+    torch.testing.assert_close(attention_map(maps, "mean"), maps.mean(1))
+    action = torch.tensor([0, 2, 1, 2])
+    torch.testing.assert_close(attention_map(maps, "action", action), maps[torch.arange(4), action])
+    with pytest.raises(ValueError, match="map variant"):
+        attention_map(maps, "max")
+
+
+def test_explained_policy_gives_the_dqns_actions_and_input_sized_maps(parts):
+    dqn, branch = parts
+    policy = make_explained_policy(dqn, branch)
+    image, subgoal = torch.rand(256, 3, 32, 32), torch.rand(256, 2) * 2 - 1
+    out = policy(TensorDict({"image": image, "subgoal_features": subgoal}, [256]))
+    with torch.no_grad():
+        q_values = dqn(image, subgoal)
+    assert torch.equal(out["action"], q_values.argmax(-1))
+    torch.testing.assert_close(out["action_value"], q_values)
+    assert out["attention_map"].shape == (256, 32, 32) and out["attention_map_raw"].shape == (256, 4, 4)
+    assert (out["attention_map"] >= 0).all()
+    torch.testing.assert_close(out["attention_probs"].sum(-1), torch.ones(256))
+
+
+def test_explained_policy_runs_in_rollouts_and_collectors(parts):
+    dqn, branch = parts
+    policy = make_explained_policy(dqn, branch, variant="action")
+    env = make_env(ENV, seed=0)
+    rollout = env.rollout(12, policy, break_when_any_done=False)
+    with torch.no_grad():
+        assert torch.equal(rollout["action"], dqn(rollout["image"], rollout["subgoal_features"]).argmax(-1))
+    assert rollout["attention_map"].shape == (12, 32, 32)
+    collector = Collector(lambda: make_env(ENV, seed=1), policy, frames_per_batch=16, total_frames=16,
+                          auto_register_policy_transforms=False)  # fmt: skip
+    batch = next(iter(collector))
+    collector.shutdown()
+    assert batch["attention_map"].shape == (16, 32, 32)
+
+
+def test_unknown_map_variant_is_rejected(parts):
+    with pytest.raises(ValueError, match="map variant"):
+        make_explained_policy(*parts, variant="max")
