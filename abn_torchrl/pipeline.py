@@ -5,6 +5,8 @@
 2. ``dqn``: train a DQN for ``env.input`` (or take ``dqn_checkpoint``) into ``dqn/``.
 3. ``navigation``: evaluate it on held-out episodes: ``navigation.json``, ``navigation.md`` (the
    paper's Table I, sim column) and trajectory plots.
+4. ``attention``: distil an attention branch on the frozen DQN into ``attention/`` (branch
+   checkpoint, ``distill.json``, ``maps/``: per-action averages, sub-goal sweep, rollout GIFs).
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.distill import distill
+from abn_torchrl.distill import validate as validate_distill
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trial_record
 from abn_torchrl.envs.factory import split_env_config
@@ -43,6 +47,7 @@ def validate(cfg: DictConfig) -> None:
     elif not Path(cfg.dqn_checkpoint).exists():
         raise ConfigError(f"dqn_checkpoint: {cfg.dqn_checkpoint} does not exist")
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
+    validate_distill(cfg)
 
 
 def tour(cfg: DictConfig, run_dir: Path) -> dict:
@@ -103,6 +108,10 @@ def main(cfg: DictConfig) -> None:
     e = cfg.evaluate
     result = evaluate_checkpoint(str(checkpoint), e.trials, e.seed, e.trajectory_plots_per_layout, run_dir)
     print(write_navigation([result], run_dir, e.trials, e.seed))
+    distill_cfg = OmegaConf.create({"dqn_checkpoint": str(checkpoint), "seed": cfg.distill_seed, "distill": cfg.distill,
+                                    "maps": cfg.maps, "torch_threads": cfg.train.torch_threads})  # fmt: skip
+    branch = distill(distill_cfg, run_dir / "attention")
+    print(f"attention branch: validation agreement with the DQN {branch['validation']['agreement']:.3f}")
     print(f"results in {run_dir}")
 
 

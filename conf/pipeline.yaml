@@ -3,6 +3,8 @@ defaults:
   - env: default
   - model: qnet
   - train: dqn
+  - distill: default
+  - maps: default
   - _self_
   - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
 
@@ -10,6 +12,7 @@ seed: 0                      # training episode seeds (see train_dqn.yaml)
 eval_seed: 1000000           # the training run's periodic evaluation episodes
 resume: null
 dqn_checkpoint: null         # evaluate this checkpoint (e.g. checkpoints/dqn_semantic.pt) instead of training
+distill_seed: 3000000        # attention-branch dataset episodes
 evaluate:
   trials: 50
   seed: 2000000              # held-out navigation trials

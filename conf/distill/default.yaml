@@ -1,0 +1,12 @@
+# The attention-branch distillation (see docs/attention.md).
+frames: 20000              # states collected by running the DQN
+epsilon: 0.05              # random actions while collecting, for coverage (labels stay the DQN's argmax)
+val_fraction: 0.1          # share of episodes held out for validation
+epochs: 100                # the paper's schedule: SGD + momentum, lr 0.1, /10 at epochs 50 and 75
+milestones: [50, 75]
+lr: 0.1
+momentum: 0.9
+weight_decay: 1.0e-4
+batch_size: 128
+hidden: [64, 64]           # 3x3 conv widths of the branch before its 1x1 conv to one channel per action
+map_variant: mean          # mean (the paper's) | action (the chosen action's channel)
