@@ -1,0 +1,68 @@
+"""Cost of explaining: the explained policy (DQN action + attention map in one forward) against the
+plain DQN forward, at batch 1 and batch 64, side by side in one run.
+
+    python benchmarks/explain_cost.py [--dqn checkpoints/dqn_semantic.pt --branch checkpoints/attention_semantic.pt]
+
+Without checkpoints it times freshly initialised networks of the default sizes (the cost does not
+depend on the weights). Prints medians over ``--repeats`` timed calls and their ratio.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import torch
+from tensordict import TensorDict
+
+from abn_torchrl.modules import AttentionBranch, NavQNetwork, make_explained_policy, make_q_actor
+
+
+def median_ms(fn, repeats: int) -> float:
+    for _ in range(5):
+        fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e3
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--dqn", default=None)
+    parser.add_argument("--branch", default=None)
+    parser.add_argument("--repeats", type=int, default=200)
+    parser.add_argument("--threads", type=int, default=1)
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    if args.dqn:
+        from abn_torchrl.distill import load_branch
+        from abn_torchrl.train_dqn import load_dqn_network
+
+        dqn, cfg = load_dqn_network(args.dqn)
+        branch = load_branch(args.branch, dqn) if args.branch else AttentionBranch(dqn.feature_channels).eval()
+        channels, size = dqn.trunk[0].in_channels, cfg.env.image_size
+    else:
+        dqn, channels, size = NavQNetwork(3, channels=(16, 32, 32), hidden=128).eval(), 3, 64
+        branch = AttentionBranch(dqn.feature_channels).eval()
+    plain, explained = make_q_actor(dqn).eval(), make_explained_policy(dqn, branch)
+    rows = []
+    with torch.no_grad():
+        for batch in (1, 64):
+            data = TensorDict({"image": torch.rand(batch, channels, size, size),
+                               "subgoal_features": torch.rand(batch, 2)}, [batch])  # fmt: skip
+            t_plain = median_ms(lambda d=data: plain(d.clone()), args.repeats)
+            t_explained = median_ms(lambda d=data: explained(d.clone()), args.repeats)
+            rows.append((batch, t_plain, t_explained))
+    print(f"torch threads {args.threads}, input {channels}x{size}x{size}, medians of {args.repeats} calls\n")
+    print("| batch | DQN forward [ms] | explained policy (action + map) [ms] | ratio |")
+    print("|---:|---:|---:|---:|")
+    for batch, t_plain, t_explained in rows:
+        print(f"| {batch} | {t_plain:.3f} | {t_explained:.3f} | {t_explained / t_plain:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
