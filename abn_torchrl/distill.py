@@ -22,6 +22,7 @@ from tensordict.nn import TensorDictSequential
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.modules import EGreedyModule
+from torchrl.record import CSVLogger
 from tqdm import tqdm
 
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
@@ -31,6 +32,7 @@ from abn_torchrl.envs.evaluation import base_env, rollout_episode
 from abn_torchrl.explain.figures import save_per_action_average, save_rollout_gif, save_subgoal_sweep
 from abn_torchrl.modules import MAP_VARIANTS, AttentionBranch, NavQNetwork, make_explained_policy, make_q_actor
 from abn_torchrl.objectives import AttentionBranchLoss
+from abn_torchrl.record import plot_learning_curves, read_csv_scalars
 from abn_torchrl.train_dqn import load_dqn_network
 from abn_torchrl.transforms import SubgoalEncoding
 
@@ -106,7 +108,7 @@ def train_branch(dqn: NavQNetwork, train: TensorDictBase, val: TensorDictBase, c
     loss = AttentionBranchLoss(branch, dqn)
     optimizer = torch.optim.SGD(loss.parameters(), lr=d.lr, momentum=d.momentum, weight_decay=d.weight_decay)
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimizer, milestones=list(d.milestones), gamma=0.1)
-    history = []
+    history, logger = [], CSVLogger(exp_name="distill", log_dir=str(run_dir / "logs"))
     progress = tqdm(range(d.epochs), desc="distill: train branch", unit="epoch")
     for epoch in progress:
         branch.train()
@@ -122,7 +124,11 @@ def train_branch(dqn: NavQNetwork, train: TensorDictBase, val: TensorDictBase, c
         metrics = validation_metrics(branch, val)
         history.append({"epoch": epoch + 1, "train_loss": float(np.mean(losses)), "val_agreement": metrics["agreement"],
                         "lr": optimizer.param_groups[0]["lr"]})  # fmt: skip
+        for name in ("train_loss", "val_agreement", "lr"):
+            logger.log_scalar(name, history[-1][name], step=epoch + 1)
         progress.set_postfix(loss=f"{history[-1]['train_loss']:.3f}", val_agreement=f"{metrics['agreement']:.3f}")
+    plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "distill_curves.png",
+                         ["train_loss", "val_agreement", "lr"], title="attention branch", x_label="epoch")  # fmt: skip
     save_checkpoint(run_dir / "checkpoints" / "attention_branch.pt", {
         "kind": "attention_branch", "branch": branch.state_dict(), "hidden": list(d.hidden),
         "dqn_checkpoint": str(cfg.dqn_checkpoint), "config": OmegaConf.to_container(cfg, resolve=True),

@@ -8,6 +8,7 @@ folder that has a checkpoint, continues where it stopped.
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import time
 from functools import partial
@@ -65,6 +66,8 @@ def validate(cfg: DictConfig) -> None:
     require_choices([t.loss], ["l2", "smooth_l1", "l1"], "train.loss")
     require_choices([t.target_update], ["hard", "soft"], "train.target_update")
     require_choices([t.logger], ["csv", "tensorboard"], "train.logger")
+    if t.logger == "tensorboard" and importlib.util.find_spec("tensorboard") is None:
+        raise ConfigError("train.logger=tensorboard needs the tensorboard package: pip install tensorboard")
     if not 0 <= cfg.seed < cfg.eval_seed - t.num_workers:
         raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - num_workers): training seeds stay disjoint "
                           f"from the evaluation seeds starting at eval_seed ({cfg.eval_seed})")  # fmt: skip

@@ -43,8 +43,9 @@ def test_distillation_writes_branch_metrics_and_figures(compose_config, dqn_run,
     dqn, _ = load_dqn_network(dqn_run)
     branch = load_branch(tmp_path / "checkpoints" / "attention_branch.pt", dqn)
     assert sum(p.numel() for p in branch.parameters()) > 0
-    for name in ("per_action_average.png", "subgoal_sweep.png"):
-        image = imageio.imread(tmp_path / "maps" / name)
+    for path in (tmp_path / "maps" / "per_action_average.png", tmp_path / "maps" / "subgoal_sweep.png",
+                 tmp_path / "distill_curves.png"):  # fmt: skip
+        image = imageio.imread(path)
         assert image.shape[0] > 100 and np.std(image) > 0
     gif = imageio.mimread(tmp_path / "maps" / "rollout_living_room.gif")
     assert len(gif) >= 2 and np.std(gif[0]) > 0

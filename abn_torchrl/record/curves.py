@@ -23,9 +23,13 @@ def read_csv_scalars(log_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndar
 
 
 def plot_learning_curves(
-    scalars: dict[str, tuple[np.ndarray, np.ndarray]], filename: str | Path, names: list[str], title: str = ""
+    scalars: dict[str, tuple[np.ndarray, np.ndarray]],
+    filename: str | Path,
+    names: list[str],
+    title: str = "",
+    x_label: str = "frames",
 ) -> Path:
-    """One panel per scalar in ``names`` (those present) against frames; a light raw line and a
+    """One panel per scalar in ``names`` (those present) against ``x_label``; a light raw line and a
     smoothed one."""
     present = [name for name in names if name in scalars]
     fig, axes = plt.subplots(len(present), 1, figsize=(7, 2.2 * max(1, len(present))), dpi=120, squeeze=False)
@@ -38,7 +42,7 @@ def plot_learning_curves(
             ax.plot(steps[window - 1 :], smooth, color="#1f4e79", lw=1.5)
         ax.set_ylabel(name, fontsize=8)
         ax.grid(alpha=0.3)
-    axes[-1, 0].set_xlabel("frames")
+    axes[-1, 0].set_xlabel(x_label)
     if title:
         axes[0, 0].set_title(title)
     fig.tight_layout()
