@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from functools import partial
 from pathlib import Path
 
 import hydra
@@ -28,7 +29,8 @@ from tqdm import tqdm
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
-from abn_torchrl.envs.evaluation import base_env, rollout_episode
+from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
+from abn_torchrl.envs.home_nav import ACTION_NAMES
 from abn_torchrl.explain.figures import save_per_action_average, save_rollout_gif, save_subgoal_sweep
 from abn_torchrl.modules import MAP_VARIANTS, AttentionBranch, NavQNetwork, make_explained_policy, make_q_actor
 from abn_torchrl.objectives import AttentionBranchLoss
@@ -43,6 +45,11 @@ def validate(cfg: DictConfig) -> None:
     d = cfg.distill
     for key in ("frames", "epochs", "batch_size"):
         require_positive_int(d[key], f"distill.{key}")
+    if d.frames > 500 and d.frames % 500:
+        raise ConfigError(f"distill.frames ({d.frames}) must be at most 500 or a multiple of 500 (collector batches)")
+    for width in d.hidden:
+        require_positive_int(width, "distill.hidden")
+    require_positive_int(cfg.maps.gif_max_steps, "maps.gif_max_steps")
     for key in ("lr", "momentum"):
         if not d[key] > 0:
             raise ConfigError(f"distill.{key} must be positive, got {d[key]!r}")
@@ -58,9 +65,9 @@ def collect_dataset(dqn: NavQNetwork, env_cfg: dict, frames: int, epsilon: float
     """States visited by the DQN (epsilon-greedy) with its Q-values and feature maps."""
     actor = make_q_actor(dqn)
     policy = TensorDictSequential(actor, EGreedyModule(actor.spec, eps_init=epsilon, eps_end=epsilon))
-    collector = Collector(lambda: make_env(env_cfg), policy, frames_per_batch=500, total_frames=frames,
+    collector = Collector(partial(make_env, env_cfg), policy, create_env_kwargs={"seed": seed},
+                          frames_per_batch=min(500, frames), total_frames=frames,
                           auto_register_policy_transforms=False)  # fmt: skip
-    collector.set_seed(seed)
     storage = TensorDictReplayBuffer(storage=LazyTensorStorage(frames))
     with torch.no_grad(), tqdm(total=frames, desc="distill: collect states", unit="frame") as progress:
         for batch in collector:
@@ -92,9 +99,9 @@ def validation_metrics(branch: AttentionBranch, data: TensorDictBase) -> dict:
     kl = torch.nn.functional.kl_div(logits.log_softmax(-1), q_values.log_softmax(-1), log_target=True,
                                     reduction="batchmean")  # fmt: skip
     per_action = {}
-    for a, name in enumerate(("forward", "turn_left", "turn_right")):
+    for a, name in enumerate(ACTION_NAMES):
         chosen = label == a
-        agreement = float((predicted[chosen] == a).float().mean()) if chosen.any() else math.nan
+        agreement = float((predicted[chosen] == a).float().mean()) if chosen.any() else None
         per_action[name] = {"states": int(chosen.sum()), "agreement": agreement}
     return {"agreement": float((predicted == label).float().mean()), "kl_softmax_q_to_branch": float(kl),
             "per_action": per_action, "states": len(label)}  # fmt: skip
@@ -162,8 +169,8 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
     with torch.no_grad():
         for angle in angles:
             raw = torch.tensor([angle, cfg.maps.sweep_distance_m]).expand(len(picks), 2)
-            inputs = TensorDict({"image": images, "subgoal_features": encode._apply_transform(raw)}, [len(picks)])
-            result = policy(inputs)
+            encoded = encode(TensorDict({"subgoal": raw}, [len(picks)]))["subgoal_features"]
+            result = policy(TensorDict({"image": images, "subgoal_features": encoded}, [len(picks)]))
             sweeps.append(result["attention_map"])
             sweep_actions.append(result["action"])
     save_subgoal_sweep(maps_dir / "subgoal_sweep.png", images.numpy(), torch.stack(sweeps, 1).numpy(),
@@ -174,7 +181,7 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
         with torch.no_grad():
             rollout = rollout_episode(env, policy, cfg.seed + 10_000 + i)
         episode = base_env(env).episode
-        poses = np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
+        poses = trajectory_poses(rollout)
         save_rollout_gif(maps_dir / f"rollout_{episode.world.layout.name}.gif", episode.world.layout, poses,
                          rollout["image"].numpy(), rollout["attention_map"].numpy(), rollout["action"].numpy(),
                          input_type, {"start": episode.start, "goal": episode.goal, "path": episode.path,
@@ -198,7 +205,10 @@ def distill(cfg: DictConfig, run_dir: Path) -> dict:
 
 @hydra.main(config_path="../conf", config_name="distill", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    validate(cfg)
+    try:
+        validate(cfg)
+    except ConfigError as err:
+        raise SystemExit(f"config error: {err}") from None
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         result = distill(cfg, run_dir)

@@ -17,15 +17,17 @@ from pathlib import Path
 
 import hydra
 import numpy as np
+import torch
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.distill import distill
 from abn_torchrl.distill import validate as validate_distill
 from abn_torchrl.envs import HomeNavEnv, follow_episode
-from abn_torchrl.envs.evaluation import trial_record
+from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.evaluate import evaluate_checkpoint, write_navigation
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
@@ -44,8 +46,11 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError("tour.seeds must list at least one seed")
     if cfg.dqn_checkpoint is None:
         validate_training(cfg)
-    elif not Path(cfg.dqn_checkpoint).exists():
-        raise ConfigError(f"dqn_checkpoint: {cfg.dqn_checkpoint} does not exist")
+    else:
+        try:
+            load_checkpoint(cfg.dqn_checkpoint, "dqn")
+        except CheckpointError as err:
+            raise ConfigError(f"dqn_checkpoint: {err}") from None
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     validate_distill(cfg)
 
@@ -61,7 +66,7 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
         env = HomeNavEnv(**(options | {"layout": (name,)}))
         rollout = follow_episode(env, seed)
         episode = env.episode
-        poses = np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
+        poses = trajectory_poses(rollout)
         save_topdown(
             run_dir / "maps" / f"topdown_{name}_seed{seed}.png",
             episode.world.layout,
@@ -74,7 +79,7 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
             robot_radius=env_config.robot_radius,
         )
         if real is None:
-            real = HomeRenderer(env.config.camera, get_appearance("real"), shader=env_config.shader)
+            real = HomeRenderer(env.config.camera, get_appearance("real"))
         real.load(episode.world.layout)
         picks = np.linspace(0, len(rollout) - 1, cfg.tour.frames_in_strip).round().astype(int)
         real_views = [real.render(tuple(poses[i]), SENSORS, np.random.default_rng(i)) for i in picks]
@@ -98,7 +103,11 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
 
 @hydra.main(config_path="../conf", config_name="pipeline", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    validate(cfg)
+    try:
+        validate(cfg)
+    except ConfigError as err:
+        raise SystemExit(f"config error: {err}") from None
+    torch.set_num_threads(cfg.train.torch_threads)
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
     stats = tour(cfg, run_dir)

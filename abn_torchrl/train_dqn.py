@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib.util
 import json
+import shutil
 import time
 from functools import partial
 from pathlib import Path
@@ -68,9 +69,12 @@ def validate(cfg: DictConfig) -> None:
     require_choices([t.logger], ["csv", "tensorboard"], "train.logger")
     if t.logger == "tensorboard" and importlib.util.find_spec("tensorboard") is None:
         raise ConfigError("train.logger=tensorboard needs the tensorboard package: pip install tensorboard")
-    if not 0 <= cfg.seed < cfg.eval_seed - t.num_workers:
-        raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - num_workers): training seeds stay disjoint "
-                          f"from the evaluation seeds starting at eval_seed ({cfg.eval_seed})")  # fmt: skip
+    if cfg.seed < 0 or cfg.seed + t.frames + t.num_workers > cfg.eval_seed:
+        raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - train.frames - train.num_workers]: "
+                          f"training episode seeds (seed + frames done + worker) stay below eval_seed "
+                          f"({cfg.eval_seed})")  # fmt: skip
+    for key in ("subgoal_channels", "hidden"):
+        require_positive_int(cfg.model[key], f"model.{key}")
     for key in ("channels",):
         for width in cfg.model[key]:
             require_positive_int(width, f"model.{key}")
@@ -148,6 +152,10 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     resume = resolve_resume(cfg, run_dir)
     if resume is not None:
         state = load_checkpoint(resume, "dqn")
+        missing = [key for key in ("optimizer", "egreedy", "torch_rng") if key not in state]
+        if missing:
+            raise CheckpointError(f"checkpoint {resume} cannot be resumed: it holds no {', '.join(missing)} "
+                                  "(an exported agent keeps only the networks)")  # fmt: skip
         load_state(loss, state["loss"], "network and target network", resume)
         load_state(optimizer, state["optimizer"], "optimiser", resume)
         load_state(egreedy, state["egreedy"], "exploration state", resume)
@@ -155,6 +163,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         best = state.get("best", best)
         torch.set_rng_state(state["torch_rng"])
         print(f"resuming from {resume} at {frames} frames")
+        source = Path(resume)
+        source_best = source.parent / "best.pt" if source.is_file() else source / "checkpoints" / "best.pt"
+        own_best = run_dir / "checkpoints" / "best.pt"
+        if source_best.is_file() and not own_best.is_file():
+            own_best.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(source_best, own_best)
     if frames >= t.frames:
         print(f"already trained for {frames} frames (train.frames={t.frames})")
 
@@ -184,11 +198,14 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     remaining = t.frames - frames
     collector = None
     if remaining > 0:
+        # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
+        seeds = [{"seed": cfg.seed + frames + i} for i in range(t.num_workers)]
         env_fn = partial(make_training_env, env_cfg, t.torch_threads)
         if t.num_workers == 1:
             collector = Collector(
                 env_fn,
                 explore,
+                create_env_kwargs=seeds[0],
                 frames_per_batch=t.frames_per_batch,
                 total_frames=remaining,
                 auto_register_policy_transforms=False,
@@ -197,13 +214,13 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             collector = MultiSyncCollector(
                 [env_fn] * t.num_workers,
                 explore,
+                create_env_kwargs=seeds,
                 frames_per_batch=t.frames_per_batch,
                 total_frames=remaining,
                 auto_register_policy_transforms=False,
             )
-        collector.set_seed(cfg.seed + frames)  # a resumed run draws fresh training episodes
 
-    recent_success, recent_return, eval_metrics = [], [], {}
+    recent_success, recent_return, eval_metrics, evaluated_at = [], [], {}, None
     progress = tqdm(total=t.frames, initial=frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
     next_eval = (frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
@@ -217,7 +234,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         recent_success = (recent_success + batch["next", "success"][done].squeeze(-1).tolist())[-100:]
         recent_return = (recent_return + batch["next", "episode_reward"][done].squeeze(-1).tolist())[-100:]
 
-        if frames >= t.learning_starts:
+        if len(buffer) >= t.learning_starts:
             for _ in range(t.updates_per_batch):
                 loss_td = loss(buffer.sample())
                 optimizer.zero_grad()
@@ -236,6 +253,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         logger.log_scalar("epsilon", egreedy.eps.item(), step=frames)
         if frames >= next_eval:
             eval_metrics = evaluate()
+            evaluated_at = frames
             next_eval += t.eval_every_frames
         if frames >= next_checkpoint:
             checkpoint()
@@ -250,7 +268,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     progress.close()
     if collector is not None:
         collector.shutdown()
-    eval_metrics = evaluate()
+    if evaluated_at != frames:
+        eval_metrics = evaluate()
     checkpoint()
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
@@ -263,7 +282,10 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 
 @hydra.main(config_path="../conf", config_name="train_dqn", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    validate(cfg)
+    try:
+        validate(cfg)
+    except ConfigError as err:
+        raise SystemExit(f"config error: {err}") from None
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         summary = train(cfg, run_dir)

@@ -28,6 +28,11 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
     assert summary["frames"] == 192 and summary["updates"] > 0
     actor, saved_cfg = load_dqn(tmp_path / "checkpoints" / "dqn.pt")
     assert saved_cfg.train.num_workers == workers
+    saved = load_checkpoint(tmp_path, "dqn")["loss"]
+    trained = {k.removeprefix("value_network_params."): v for k, v in saved.items() if k.startswith("value_network_")}
+    loaded = dict(actor.named_parameters())
+    assert trained.keys() == loaded.keys()
+    assert all(torch.equal(loaded[k], trained[k]) for k in trained)
     assert (tmp_path / "learning_curves.png").stat().st_size > 0
     assert (tmp_path / "train.json").is_file()
     env = make_env(dict(saved_cfg.env))
@@ -50,6 +55,20 @@ def test_resume_continues_frames_optimiser_and_exploration(compose_config, tmp_p
     loss_csv = (tmp_path / "logs" / "dqn" / "scalars" / "train_loss.csv").read_text().splitlines()
     steps = [int(float(line.split(",")[0])) for line in loss_csv]
     assert min(steps) <= 128 < max(steps) == 256  # one curve across both runs
+
+
+def test_an_exported_agent_cannot_be_resumed_but_loads(compose_config, tmp_path):
+    from abn_torchrl.export import export_agent
+
+    run = tmp_path / "run"
+    train(compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"]), run)
+    evaluation = {"trials": 1, "successes": 0, "mean_final_distance_m": 1.0, "collisions": 0, "spl": 0.0}
+    agent, card = export_agent(run, tmp_path / "agent.pt", evaluation, "python -m abn_torchrl.train_dqn ...")
+    assert "optimizer" not in torch.load(agent, weights_only=True) and "frames: 64" in card.read_text()
+    load_dqn(agent)
+    again = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1", f"resume={agent}"])
+    with pytest.raises(CheckpointError, match="cannot be resumed"):
+        train(again, tmp_path / "resumed")
 
 
 def test_corrupt_and_mismatched_checkpoints_give_clear_errors(compose_config, tmp_path):

@@ -25,10 +25,15 @@ def rollout_episode(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictB
     return env.rollout(base_env(env).config.max_steps, policy, break_when_any_done=True)
 
 
+def trajectory_poses(rollout: TensorDictBase) -> np.ndarray:
+    """Poses (T + 1, 3) of a rollout: every step's start and the last step's end."""
+    return np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
+
+
 def trial_record(env: EnvBase, rollout: TensorDictBase, seed: int) -> dict:
     """Outcome and trajectory of the episode ``env`` just ran as ``rollout``."""
     episode = base_env(env).episode
-    poses = np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
+    poses = trajectory_poses(rollout)
     travelled = float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum())
     return {
         "seed": seed,

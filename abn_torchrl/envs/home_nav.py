@@ -61,7 +61,6 @@ class HomeNavConfig:
     jitter_m: float = 0.0
     jitter_deg: float = 0.0
     swap_prob: float = 0.0
-    shader: str = "minimal"
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
@@ -169,7 +168,7 @@ class HomeNavEnv(EnvBase):
         self._check_fixed_endpoints()
         self._worlds = {id(layout): World(layout, cfg.robot_height) for layout in self.layouts}
         self.sampler = EpisodeSampler(cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner)
-        self.renderer = HomeRenderer(cfg.camera, get_appearance(cfg.appearance), shader=cfg.shader)
+        self.renderer = HomeRenderer(cfg.camera, get_appearance(cfg.appearance))
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]
         self._pose = np.zeros(3)

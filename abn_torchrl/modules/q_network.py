@@ -74,7 +74,6 @@ class NavQNetwork(nn.Module):
             nn.ReLU(),
             nn.Linear(hidden, n_actions),
         )
-        self.conv_layers = [m for m in self.trunk if isinstance(m, nn.Conv2d)]
 
     def features(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
         """Conv features concatenated with the sub-goal maps, (..., feature_channels, h, w)."""

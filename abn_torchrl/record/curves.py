@@ -28,10 +28,12 @@ def plot_learning_curves(
     names: list[str],
     title: str = "",
     x_label: str = "frames",
-) -> Path:
+) -> Path | None:
     """One panel per scalar in ``names`` (those present) against ``x_label``; a light raw line and a
     smoothed one."""
     present = [name for name in names if name in scalars]
+    if not present:  # e.g. a TensorBoard-only run: nothing written as CSV
+        return None
     fig, axes = plt.subplots(len(present), 1, figsize=(7, 2.2 * max(1, len(present))), dpi=120, squeeze=False)
     for ax, name in zip(axes[:, 0], present, strict=True):
         steps, values = scalars[name]

@@ -10,9 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from abn_torchrl.scene.renderer import SEMANTIC_CLASSES  # noqa: E402
-
-SEMANTIC_PALETTE = np.array([[204, 178, 140], [115, 115, 217], [217, 51, 51]], dtype=np.uint8)
+from abn_torchrl.scene.renderer import SEMANTIC_CLASSES, SEMANTIC_PALETTE  # noqa: E402
 
 
 def colorize_semantic(semantic: np.ndarray) -> np.ndarray:

@@ -15,6 +15,7 @@ from abn_torchrl.scene.layout import Layout
 
 FLOOR, WALL, FURNITURE = 0, 1, 2
 SEMANTIC_CLASSES = ("floor", "wall", "furniture")
+SEMANTIC_PALETTE = np.array([[204, 178, 140], [115, 115, 217], [217, 51, 51]], dtype=np.uint8)  # sand, blue, red
 SENSORS = ("rgb", "depth", "semantic")
 _UPRIGHT = [math.cos(-math.pi / 4), 0.0, math.sin(-math.pi / 4), 0.0]  # cylinders lie along x
 
@@ -93,10 +94,12 @@ class HomeRenderer:
     scene. Semantic ids come from a lookup table from entity id to class filled while building.
     """
 
-    def __init__(self, camera: CameraConfig, appearance: Appearance, shader: str = "minimal") -> None:
+    def __init__(self, camera: CameraConfig, appearance: Appearance) -> None:
         self.camera_config = camera
         self.appearance = appearance
-        sapien.render.set_camera_shader_dir(shader)
+        # the minimal shader: 40-50 % faster than the default one, and its PositionSegmentation
+        # picture (camera-frame position in mm plus entity id) is what render() reads
+        sapien.render.set_camera_shader_dir("minimal")
         render_device()
         self.scene = sapien.Scene()
         self._materials = {role: self._make_material(surface) for role, surface in appearance.surfaces.items()}

@@ -7,10 +7,10 @@ from tensordict import TensorDictBase
 from torchrl.data import Bounded, Composite
 from torchrl.envs.transforms import Transform
 
-from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
+from abn_torchrl.scene.renderer import SEMANTIC_CLASSES, SEMANTIC_PALETTE
 
-# floor, wall, furniture: the flat colours the paper's simulator paints each class with
-CLASS_COLORS = torch.tensor([[0.80, 0.70, 0.55], [0.45, 0.45, 0.85], [0.85, 0.20, 0.20]])
+# floor, wall, furniture: one flat colour per class, as the paper's simulator paints them
+CLASS_COLORS = torch.from_numpy(SEMANTIC_PALETTE / 255.0).float()
 ENCODINGS = ("onehot", "color")
 
 

@@ -31,4 +31,3 @@ rewards:
 jitter_m: 0.0                # per-episode furniture jitter (uniform +-), 0 = fixed layout
 jitter_deg: 0.0
 swap_prob: 0.0               # per-episode swap of same-kind furniture
-shader: minimal              # SAPIEN camera shader: minimal (fast) | default

@@ -171,6 +171,18 @@ def test_random_actions_never_leave_the_robot_inside_an_obstacle():
     assert crashes > 0  # the fuzzing did hit things
 
 
+def test_a_thin_pole_beside_the_step_is_a_crash_though_both_ends_are_free(tmp_path):
+    # the lamp's base disc (radius 0.03 m) stands 0.245 m beside the middle of a 0.25 m step:
+    # start and end keep the 0.22 m footprint clear, the swept disc in between does not
+    lamp = {"kind": "lamp", "position": [2.125, 2.745], "size": [0.1, 0.1, 1.6]}
+    env = HomeNavEnv(fixed_room(tmp_path, start=(2.0, 2.5, 0.0), goal=(4.5, 4.5), furniture=[lamp]),
+                     planning_margin=0.0, **SMALL)  # fmt: skip
+    td = env.reset()
+    assert env.is_free(2.0, 2.5) and env.is_free(2.25, 2.5)
+    out = act(env, td, 0)
+    assert out["collision"].item() and env.pose[:2] == (2.0, 2.5)
+
+
 def test_is_free_matches_the_layout():
     env = HomeNavEnv("living_room", **SMALL)
     assert env.is_free(3.5, 3.2)  # open middle of the room
