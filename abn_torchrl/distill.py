@@ -150,6 +150,13 @@ def load_branch(path: str | Path, dqn: NavQNetwork) -> AttentionBranch:
     return branch.eval()
 
 
+def sweep_picks(traj_ids: torch.Tensor, n: int) -> torch.Tensor:
+    """Indices of the middle state of up to ``n`` episodes spread over the set (one image per episode)."""
+    episodes = traj_ids.unique()
+    chosen = episodes[torch.linspace(0, len(episodes) - 1, min(n, len(episodes))).round().long().unique()]
+    return torch.stack([torch.nonzero(traj_ids == e)[:, 0].median() for e in chosen])
+
+
 def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, env_cfg: dict, cfg: DictConfig,
                run_dir: Path) -> dict:  # fmt: skip
     """Per-action averages, the sub-goal sweep and a rollout GIF per layout under ``run_dir/maps``."""
@@ -163,14 +170,13 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
     encode = SubgoalEncoding(env_cfg.get("subgoal_max_distance", 2.0))
     labels = ["angle 0 (ahead)", "+pi/4 (front left)", "-pi/4 (front right)"]
     angles = [0.0, math.pi / 4, -math.pi / 4]
-    picks = torch.linspace(0, len(val) - 1, cfg.maps.sweep_images).long()
-    images = val["image"][picks]
+    images = val["image"][sweep_picks(val["collector", "traj_ids"], cfg.maps.sweep_images)]
     sweeps, sweep_actions = [], []
     with torch.no_grad():
         for angle in angles:
-            raw = torch.tensor([angle, cfg.maps.sweep_distance_m]).expand(len(picks), 2)
-            encoded = encode(TensorDict({"subgoal": raw}, [len(picks)]))["subgoal_features"]
-            result = policy(TensorDict({"image": images, "subgoal_features": encoded}, [len(picks)]))
+            raw = torch.tensor([angle, cfg.maps.sweep_distance_m]).expand(len(images), 2)
+            encoded = encode(TensorDict({"subgoal": raw}, [len(images)]))["subgoal_features"]
+            result = policy(TensorDict({"image": images, "subgoal_features": encoded}, [len(images)]))
             sweeps.append(result["attention_map"])
             sweep_actions.append(result["action"])
     save_subgoal_sweep(maps_dir / "subgoal_sweep.png", images.numpy(), torch.stack(sweeps, 1).numpy(),
