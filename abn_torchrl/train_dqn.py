@@ -105,6 +105,7 @@ def load_dqn_network(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
     """The trained Q-network (eval mode) and the training config stored in a ``dqn`` checkpoint."""
     state = load_checkpoint(path, "dqn")
     cfg = OmegaConf.create(state["config"])
+    cfg.env.pop("shader", None)  # a removed option (the renderer always uses the minimal shader)
     network = build_network(cfg)
     load_state(DQNLoss(make_q_actor(network), delay_value=True), state["loss"], "network", path)
     return network.eval(), cfg
