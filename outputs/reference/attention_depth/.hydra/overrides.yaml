@@ -1,0 +1,2 @@
+- dqn_checkpoint=checkpoints/dqn_depth.pt
+- preset=paper

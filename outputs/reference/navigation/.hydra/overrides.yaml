@@ -1,0 +1,2 @@
+- checkpoint=[outputs/train/rgb_seed0/checkpoints/best.pt,outputs/train/depth_seed0/checkpoints/best.pt,outputs/train/semantic_seed0/checkpoints/best.pt]
+- trials=50
