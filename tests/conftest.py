@@ -17,3 +17,22 @@ def compose_config():
             return compose(config_name=name, overrides=overrides)
 
     return _compose
+
+
+TINY_DQN = [
+    "env.layout=[living_room]", "env.image_size=16", "env.max_steps=20", "env.planner_min_iterations=200",
+    "model.channels=[8,16,16]", "model.hidden=32", "train.frames=64", "train.num_workers=1",
+    "train.frames_per_batch=32", "train.batch_size=16", "train.learning_starts=32", "train.eval_episodes=1",
+]  # fmt: skip
+
+
+@pytest.fixture(scope="session")
+def tiny_dqn_run(tmp_path_factory):
+    """The folder of a real, tiny train_dqn run (64 frames), shared by the tests that need an agent."""
+    from abn_torchrl.train_dqn import train
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="train_dqn", overrides=TINY_DQN)
+    run = tmp_path_factory.mktemp("tiny_dqn")
+    train(cfg, run)
+    return run

@@ -8,30 +8,14 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 
-from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.config import ConfigError
 from abn_torchrl.distill import distill, load_branch, validate
-from abn_torchrl.train_dqn import load_dqn_network, train
-
-TINY_DQN = [
-    "env.layout=[living_room]", "env.image_size=16", "env.max_steps=30", "env.planner_min_iterations=200",
-    "model.channels=[8,16,16]", "model.hidden=32", "train.frames=128", "train.num_workers=1",
-    "train.frames_per_batch=32", "train.batch_size=16", "train.learning_starts=64", "train.eval_episodes=1",
-]  # fmt: skip
+from abn_torchrl.train_dqn import load_dqn_network
 
 
-@pytest.fixture(scope="module")
-def dqn_run(tmp_path_factory):
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="train_dqn", overrides=TINY_DQN)
-    run = tmp_path_factory.mktemp("dqn")
-    train(cfg, run)
-    return run
-
-
-def test_distillation_writes_branch_metrics_and_figures(compose_config, dqn_run, tmp_path):
-    overrides = [f"dqn_checkpoint={dqn_run}", "distill.frames=300", "distill.epochs=2", "distill.milestones=[1]",
+def test_distillation_writes_branch_metrics_and_figures(compose_config, tiny_dqn_run, tmp_path):
+    overrides = [f"dqn_checkpoint={tiny_dqn_run}", "distill.frames=300", "distill.epochs=2", "distill.milestones=[1]",
                  "maps.sweep_images=6", "maps.gif_max_steps=4"]  # fmt: skip
     cfg = compose_config("distill", overrides)
     validate(cfg)
@@ -40,7 +24,7 @@ def test_distillation_writes_branch_metrics_and_figures(compose_config, dqn_run,
     assert saved["validation"]["states"] > 0 and 0 <= saved["validation"]["agreement"] <= 1
     assert set(saved["validation"]["per_action"]) == {"forward", "turn_left", "turn_right"}
     assert len(saved["history"]) == 2 and result["train_states"] + saved["validation"]["states"] == 300
-    dqn, _ = load_dqn_network(dqn_run)
+    dqn, _ = load_dqn_network(tiny_dqn_run)
     branch = load_branch(tmp_path / "checkpoints" / "attention_branch.pt", dqn)
     assert sum(p.numel() for p in branch.parameters()) > 0
     for path in (tmp_path / "maps" / "per_action_average.png", tmp_path / "maps" / "subgoal_sweep.png",
@@ -65,10 +49,10 @@ def test_bad_distill_configs_fail_fast(compose_config, override, key):
         validate(compose_config("distill", ["dqn_checkpoint=x", override]))
 
 
-def test_branch_checkpoint_of_the_wrong_kind_is_a_clear_error(dqn_run):
+def test_branch_checkpoint_of_the_wrong_kind_is_a_clear_error(tiny_dqn_run):
     from abn_torchrl.checkpoint import CheckpointError
 
-    dqn, _ = load_dqn_network(dqn_run)
+    dqn, _ = load_dqn_network(tiny_dqn_run)
     with pytest.raises(CheckpointError, match="expected a 'attention_branch' checkpoint"):
-        load_branch(dqn_run / "checkpoints" / "dqn.pt", dqn)
+        load_branch(tiny_dqn_run / "checkpoints" / "dqn.pt", dqn)
     assert torch.is_tensor(next(dqn.parameters()))
