@@ -16,7 +16,6 @@ from pathlib import Path
 import hydra
 import numpy as np
 import torch
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tensordict import TensorDict, TensorDictBase
 from tensordict.nn import TensorDictSequential
@@ -26,7 +25,8 @@ from torchrl.modules import EGreedyModule
 from torchrl.record import CSVLogger
 from tqdm import tqdm
 
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
+from abn_torchrl.app import run_app
+from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
@@ -211,15 +211,7 @@ def distill(cfg: DictConfig, run_dir: Path) -> dict:
 
 @hydra.main(config_path="../conf", config_name="distill", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    try:
-        validate(cfg)
-    except ConfigError as err:
-        raise SystemExit(f"config error: {err}") from None
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    try:
-        result = distill(cfg, run_dir)
-    except CheckpointError as err:
-        raise SystemExit(f"error: {err}") from None
+    result, run_dir = run_app(cfg, validate, distill)
     v = result["validation"]
     print(f"validation agreement with the DQN {v['agreement']:.3f} on {v['states']} states; results in {run_dir}")
 

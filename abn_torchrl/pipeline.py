@@ -18,10 +18,10 @@ from pathlib import Path
 import hydra
 import numpy as np
 import torch
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.distill import distill
@@ -101,14 +101,9 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
     return stats
 
 
-@hydra.main(config_path="../conf", config_name="pipeline", version_base="1.3")
-def main(cfg: DictConfig) -> None:
-    try:
-        validate(cfg)
-    except ConfigError as err:
-        raise SystemExit(f"config error: {err}") from None
+def run(cfg: DictConfig, run_dir: Path) -> None:
+    """Every stage in order into ``run_dir``."""
     torch.set_num_threads(cfg.train.torch_threads)
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
     (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
     stats = tour(cfg, run_dir)
     ok = sum(s["success"] for s in stats.values())
@@ -122,6 +117,11 @@ def main(cfg: DictConfig) -> None:
     branch = distill(distill_cfg, run_dir / "attention")
     print(f"attention branch: validation agreement with the DQN {branch['validation']['agreement']:.3f}")
     print(f"results in {run_dir}")
+
+
+@hydra.main(config_path="../conf", config_name="pipeline", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    run_app(cfg, validate, run)
 
 
 if __name__ == "__main__":

@@ -18,7 +18,6 @@ from pathlib import Path
 import hydra
 import numpy as np
 import torch
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 from tensordict.nn import TensorDictSequential
 from torchrl.collectors import Collector, MultiSyncCollector
@@ -29,6 +28,7 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record import CSVLogger, TensorboardLogger
 from tqdm import tqdm
 
+from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
@@ -283,15 +283,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 
 @hydra.main(config_path="../conf", config_name="train_dqn", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    try:
-        validate(cfg)
-    except ConfigError as err:
-        raise SystemExit(f"config error: {err}") from None
-    run_dir = Path(HydraConfig.get().runtime.output_dir)
-    try:
-        summary = train(cfg, run_dir)
-    except CheckpointError as err:
-        raise SystemExit(f"error: {err}") from None
+    summary, run_dir = run_app(cfg, validate, train)
     print(f"trained {summary['frames']} frames in {summary['wall_time_s']:.0f} s; "
           f"eval success {summary['eval']['successes']}/{summary['eval']['trials']}; run folder {run_dir}")  # fmt: skip
 

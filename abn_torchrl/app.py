@@ -1,0 +1,29 @@
+"""The shared frame of the Hydra entry points: validate first, then work in the run folder."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+
+from abn_torchrl.checkpoint import CheckpointError
+from abn_torchrl.config import ConfigError
+
+
+def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Callable[[DictConfig, Path], Any]):
+    """``validate(cfg)``, then ``work(cfg, run_dir)`` in Hydra's run folder; returns (result, run_dir).
+
+    A bad config or checkpoint ends the app with one line naming the key or file, not a traceback.
+    """
+    try:
+        validate(cfg)
+    except ConfigError as err:
+        raise SystemExit(f"config error: {err}") from None
+    run_dir = Path(HydraConfig.get().runtime.output_dir)
+    try:
+        return work(cfg, run_dir), run_dir
+    except CheckpointError as err:
+        raise SystemExit(f"error: {err}") from None
