@@ -1,12 +1,13 @@
-"""Checkpoints: atomic writes and safe loading (``torch.load(weights_only=True)``) with clear errors."""
+"""Checkpoints and result files: atomic writes, and safe loading (``torch.load(weights_only=True)``)."""
 
 from __future__ import annotations
 
 import os
 import pickle
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO
 
 import torch
 
@@ -15,18 +16,18 @@ class CheckpointError(RuntimeError):
     """A checkpoint that is missing, unreadable, of another kind, or does not fit the model."""
 
 
-def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
-    """Write ``payload`` (tensors, state dicts and plain Python values) to ``path`` atomically:
-    to a temporary file in the same folder, then renamed, so a kill never leaves half a file."""
+def write_atomic(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
+    """Create ``path`` with ``write(file)`` atomically: into a temporary file in the same folder,
+    synced, then renamed over ``path``, so a kill never leaves half a file behind."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
+            write(f)
             f.flush()
             os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)  # mkstemp makes the file private; a checkpoint is ordinary data
+        os.chmod(tmp, 0o644)  # mkstemp makes the file private; results are ordinary data
         os.replace(tmp, path)
         directory = os.open(path.parent, os.O_RDONLY)
         try:
@@ -37,6 +38,16 @@ def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_text_atomic(path: str | Path, text: str) -> Path:
+    """Write a result file (JSON, markdown, YAML) atomically; see :func:`write_atomic`."""
+    return write_atomic(path, lambda f: f.write(text.encode()))
+
+
+def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
+    """Write ``payload`` (tensors, state dicts and plain Python values) to ``path`` atomically."""
+    return write_atomic(path, lambda f: torch.save(payload, f))
 
 
 def load_checkpoint(path: str | Path, kind: str) -> dict[str, Any]:

@@ -26,7 +26,7 @@ from torchrl.record import CSVLogger
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint
+from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint, write_text_atomic
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
@@ -205,7 +205,7 @@ def distill(cfg: DictConfig, run_dir: Path) -> dict:
     result = {"dqn_checkpoint": str(cfg.dqn_checkpoint), "input": env_cfg["input"], "train_states": len(train),
               "validation": validation_metrics(branch, val), "history": history}  # fmt: skip
     result["attention_by_action"] = write_maps(dqn, branch, val, env_cfg, cfg, run_dir)
-    (run_dir / "distill.json").write_text(json.dumps(result, indent=2))
+    write_text_atomic(run_dir / "distill.json", json.dumps(result, indent=2))
     return result
 
 

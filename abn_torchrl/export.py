@@ -12,7 +12,7 @@ import json
 import subprocess
 from pathlib import Path
 
-from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
+from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint, write_text_atomic
 
 KEPT = ("kind", "loss", "config", "frames", "updates", "wall_time_s")
 
@@ -23,7 +23,8 @@ def export_agent(run: Path, destination: Path, evaluation: dict, command: str) -
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     env, train = state["config"]["env"], state["config"]["train"]
     card = destination.with_suffix(".md")
-    card.write_text(
+    write_text_atomic(
+        card,
         f"# {destination.stem}\n\n"
         f"DQN for input `{env['input']}` ({env['image_size']} px, layouts {', '.join(env['layout'])}).\n\n"
         f"- command: `{command}`\n- code: commit `{commit}`\n"
@@ -33,7 +34,7 @@ def export_agent(run: Path, destination: Path, evaluation: dict, command: str) -
         f"{evaluation['successes']}/{evaluation['trials']} successes, mean final distance "
         f"{evaluation['mean_final_distance_m']:.2f} m, {evaluation['collisions']} collisions, "
         f"SPL {evaluation['spl']:.2f}\n"
-        f'- load: `abn_torchrl.train_dqn.load_dqn("{destination}")`\n'
+        f'- load: `abn_torchrl.train_dqn.load_dqn("{destination}")`\n',
     )
     return destination, card
 

@@ -22,7 +22,7 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.distill import distill
 from abn_torchrl.distill import validate as validate_distill
@@ -97,14 +97,14 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
         record = trial_record(env, rollout, seed)
         stats[f"{name}/seed{seed}"] = {key: value for key, value in record.items() if key != "trajectory"}
         env.close()
-    (run_dir / "tour.json").write_text(json.dumps(stats, indent=2))
+    write_text_atomic(run_dir / "tour.json", json.dumps(stats, indent=2))
     return stats
 
 
 def run(cfg: DictConfig, run_dir: Path) -> None:
     """Every stage in order into ``run_dir``."""
     torch.set_num_threads(cfg.train.torch_threads)
-    (run_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg))
+    write_text_atomic(run_dir / "config.yaml", OmegaConf.to_yaml(cfg))
     stats = tour(cfg, run_dir)
     ok = sum(s["success"] for s in stats.values())
     print(f"tour: the scripted follower reached the goal in {ok}/{len(stats)} episodes")

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import yaml
 
+from abn_torchrl.checkpoint import write_text_atomic
+
 
 def collect_runs(sweep_dir: Path) -> list[dict]:
     """One record per ``train.json`` under ``sweep_dir``."""
@@ -74,8 +76,8 @@ def main(argv: list[str] | None = None) -> int:
     if not runs:
         parser.error(f"no train.json under {args.sweep_dir}: is it a train_dqn run or multirun folder?")
     table = summary_table(runs)
-    (args.sweep_dir / "summary.md").write_text(table)
-    (args.sweep_dir / "summary.json").write_text(json.dumps(runs, indent=2))
+    write_text_atomic(args.sweep_dir / "summary.md", table)
+    write_text_atomic(args.sweep_dir / "summary.json", json.dumps(runs, indent=2))
     print(table)
     return 0
 

@@ -29,7 +29,7 @@ from torchrl.record import CSVLogger, TensorboardLogger
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint, write_text_atomic
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
@@ -277,7 +277,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     summary = {"frames": frames, "updates": updates, "wall_time_s": wall, "eval": eval_metrics, "best": best,
                "checkpoint": str(run_dir / "checkpoints" / "dqn.pt"),
                "best_checkpoint": str(run_dir / "checkpoints" / "best.pt")}  # fmt: skip
-    (run_dir / "train.json").write_text(json.dumps(summary, indent=2))
+    write_text_atomic(run_dir / "train.json", json.dumps(summary, indent=2))
     return summary
 
 
