@@ -1,4 +1,4 @@
-"""Networks: the navigation Q-network and its attention branch."""
+"""Networks: the navigation Q-network, its attention branch, and the SegNet."""
 
 from abn_torchrl.modules.attention_branch import (
     EXPLAINED_OUT_KEYS,
@@ -10,6 +10,7 @@ from abn_torchrl.modules.attention_branch import (
     upsample,
 )
 from abn_torchrl.modules.q_network import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork, SubgoalMaps, make_q_actor
+from abn_torchrl.modules.segnet import SegNet
 
 __all__ = [
     "EXPLAINED_OUT_KEYS",
@@ -19,6 +20,7 @@ __all__ = [
     "AttentionBranch",
     "ExplainedQNetwork",
     "NavQNetwork",
+    "SegNet",
     "SubgoalMaps",
     "attention_map",
     "make_explained_policy",

@@ -2,6 +2,15 @@
 
 from abn_torchrl.transforms.input_select import INPUT_TYPES, SelectInput
 from abn_torchrl.transforms.segmentation import CLASS_COLORS, ENCODINGS, SegmentationToImage
+from abn_torchrl.transforms.segnet import SegNetSegmentation
 from abn_torchrl.transforms.subgoal import SubgoalEncoding
 
-__all__ = ["CLASS_COLORS", "ENCODINGS", "INPUT_TYPES", "SegmentationToImage", "SelectInput", "SubgoalEncoding"]
+__all__ = [
+    "CLASS_COLORS",
+    "ENCODINGS",
+    "INPUT_TYPES",
+    "SegNetSegmentation",
+    "SegmentationToImage",
+    "SelectInput",
+    "SubgoalEncoding",
+]
