@@ -1,13 +1,19 @@
-# python -m abn_torchrl.evaluate checkpoint=PATH [trials=50] [seed=S] [env.appearance=real]
-# The env is the checkpoint's own env config; any env.* override on the command line replaces that key.
+# python -m abn_torchrl.evaluate checkpoint=PATH [trials=50] [seed=S] [columns=[sim,real]] [env.appearance=sim|real]
+# Each checkpoint runs in its own env config (any env.* override on the command line replaces that key)
+# and in the real proxy (conf/real_proxy: held-out look, layout shifts, noisy sensors, SegNet semantics).
 defaults:
   - env: default
+  - real_proxy: default
   - _self_
 
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
-trials: 50                   # the paper's 50 simulated trials
-seed: 2000000                # held-out episode seeds seed, seed+1, ...: disjoint from training and from
-                             # the training runs' periodic evaluation (eval_seed = 1000000)
+columns: [sim, real]         # sim: the checkpoint's env; real: the real proxy. env.appearance=sim|real picks one
+trials: 50                   # the paper's 50 simulated trials, per column
+real_trials_in_table: 10     # Table I's Real column counts the first 10 real-proxy trials (the paper's 10 real
+                             # runs); navigation.md also gives every trial of both columns
+seed: 2000000                # held-out episode seeds seed, seed+1, ... (the same in both columns): disjoint from
+                             # training, from the training runs' periodic evaluation (eval_seed = 1000000) and from
+                             # the SegNet's views (>= 4000000)
 trajectory_plots_per_layout: 2
 torch_threads: 1
 

@@ -1,0 +1,84 @@
+"""``python -m abn_torchrl.real_demo``: the paper's Fig. 7 in the real proxy, one GIF per layout.
+
+The sim-trained semantic DQN drives the robot in the real proxy on the SegNet's output; its
+attention branch explains every step. Writes ``real_demo_<layout>.gif`` and ``real_demo.json``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import hydra
+import torch
+from omegaconf import DictConfig, OmegaConf
+
+from abn_torchrl.app import run_app
+from abn_torchrl.checkpoint import CheckpointError, write_text_atomic
+from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.distill import load_branch
+from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
+from abn_torchrl.envs.real_proxy import make_real_proxy_env
+from abn_torchrl.explain.real_demo import save_real_rollout_gif
+from abn_torchrl.modules import MAP_VARIANTS, make_explained_policy
+from abn_torchrl.scene import available_layouts
+from abn_torchrl.train_dqn import load_dqn_network
+from abn_torchrl.train_segnet import load_segnet
+
+
+def _load(key: str, load, *args):
+    """``load(*args)``, a bad checkpoint becoming a :class:`ConfigError` naming ``key``."""
+    try:
+        return load(*args)
+    except CheckpointError as err:
+        raise ConfigError(f"{key}: {err}") from None
+
+
+def validate(cfg: DictConfig) -> None:
+    require_positive_int(cfg.max_steps, "max_steps")
+    require_positive_int(cfg.fps, "fps")
+    require_positive_int(cfg.torch_threads, "torch_threads")
+    require_choices(cfg.layouts, available_layouts(), "layouts")
+    require_choices([cfg.map_variant], MAP_VARIANTS, "map_variant")
+    dqn, train_cfg = _load("dqn_checkpoint", load_dqn_network, cfg.dqn_checkpoint)
+    if train_cfg.env.input != "semantic":
+        raise ConfigError(f"dqn_checkpoint: the demo feeds the SegNet's output to the DQN, so it needs a semantic "
+                          f"agent, got input {train_cfg.env.input!r}")  # fmt: skip
+    _load("attention_checkpoint", load_branch, cfg.attention_checkpoint, dqn)
+    _load("real_proxy.segnet", load_segnet, cfg.real_proxy.segnet)
+
+
+def real_demo(cfg: DictConfig, run_dir: Path) -> dict:
+    """One explained rollout per layout in the real proxy; returns each episode's outcome."""
+    torch.set_num_threads(cfg.torch_threads)
+    dqn, train_cfg = load_dqn_network(cfg.dqn_checkpoint)
+    policy = make_explained_policy(dqn, load_branch(cfg.attention_checkpoint, dqn), cfg.map_variant)
+    segnet, _ = load_segnet(cfg.real_proxy.segnet)
+    env_cfg = OmegaConf.to_container(OmegaConf.merge(train_cfg.env, cfg.real_proxy.env), resolve=True)
+    outcomes = {}
+    for i, name in enumerate(cfg.layouts):
+        env = make_real_proxy_env(env_cfg | {"layout": [name], "max_steps": cfg.max_steps}, segnet)
+        with torch.no_grad():
+            rollout = rollout_episode(env, policy, cfg.seed + i)
+        episode = base_env(env).episode
+        save_real_rollout_gif(run_dir / f"real_demo_{name}.gif", episode.world.layout, trajectory_poses(rollout),
+                              rollout["rgb"].numpy(), rollout["image"].numpy(), rollout["attention_map"].numpy(),
+                              rollout["action"].numpy(), {"start": episode.start, "goal": episode.goal,
+                                                          "path": episode.path, "subgoals": episode.subgoals},
+                              fps=cfg.fps)  # fmt: skip
+        record = trial_record(env, rollout, cfg.seed + i)
+        outcomes[name] = {key: value for key, value in record.items() if key != "trajectory"}
+        env.close()
+    write_text_atomic(run_dir / "real_demo.json", json.dumps(outcomes, indent=2))
+    return outcomes
+
+
+@hydra.main(config_path="../conf", config_name="real_demo", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    outcomes, run_dir = run_app(cfg, validate, real_demo)
+    reached = sum(o["success"] for o in outcomes.values())
+    print(f"real-proxy demo: goal reached in {reached}/{len(outcomes)} episodes; GIFs in {run_dir}")
+
+
+if __name__ == "__main__":
+    main()
