@@ -11,6 +11,8 @@ from typing import Any, BinaryIO
 
 import torch
 
+TEMP_SUFFIX = ".tmp"  # write_atomic's temporary files: ".<name>.<random>.tmp" next to the target
+
 
 class CheckpointError(RuntimeError):
     """A checkpoint that is missing, unreadable, of another kind, or does not fit the model."""
@@ -21,7 +23,7 @@ def write_atomic(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
     synced, then renamed over ``path``, so a kill never leaves half a file behind."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TEMP_SUFFIX)
     try:
         with os.fdopen(fd, "wb") as f:
             write(f)
@@ -57,6 +59,9 @@ def load_checkpoint(path: str | Path, kind: str) -> dict[str, Any]:
         path = path / "checkpoints" / f"{kind}.pt"
     if not path.is_file():
         raise CheckpointError(f"checkpoint {path} does not exist")
+    if path.name.startswith(".") and path.name.endswith(TEMP_SUFFIX):
+        raise CheckpointError(f"checkpoint {path} is the temporary file of an interrupted write, not a "
+                              "checkpoint; load the file it was meant to replace")  # fmt: skip
     try:
         payload = torch.load(path, map_location="cpu", weights_only=True)
     except (RuntimeError, pickle.UnpicklingError, EOFError, OSError, ValueError) as err:

@@ -3,13 +3,16 @@
 Collect with epsilon-greedy -> store in the replay buffer -> sample -> DQNLoss -> optimiser and
 target update -> push weights to the workers; evaluate greedily on held-out episodes and
 checkpoint every N frames. ``resume=PATH`` (a checkpoint or run folder), or re-running in a run
-folder that has a checkpoint, continues where it stopped.
+folder that has a checkpoint, continues where it stopped. A collector worker that dies ends the run with
+a checkpoint and one error line. ``main`` returns the final evaluation success rate, the objective of
+an Optuna sweep (``+sweep=optuna_dqn``).
 """
 
 from __future__ import annotations
 
 import importlib.util
 import json
+import os
 import shutil
 import time
 from functools import partial
@@ -20,7 +23,6 @@ import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 from tensordict.nn import TensorDictSequential
-from torchrl.collectors import Collector, MultiSyncCollector
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.envs import RewardSum
 from torchrl.modules import EGreedyModule
@@ -30,12 +32,13 @@ from tqdm import tqdm
 
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint, write_text_atomic
+from abn_torchrl.collectors import COLLECTORS, CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork, make_q_actor
-from abn_torchrl.record import plot_learning_curves, read_csv_scalars
+from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
 from abn_torchrl.transforms import SelectInput
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
@@ -67,6 +70,9 @@ def validate(cfg: DictConfig) -> None:
     require_choices([t.loss], ["l2", "smooth_l1", "l1"], "train.loss")
     require_choices([t.target_update], ["hard", "soft"], "train.target_update")
     require_choices([t.logger], ["csv", "tensorboard"], "train.logger")
+    require_choices([t.collector], COLLECTORS, "train.collector")
+    if t.collector == "ray":
+        validate_ray(t)
     if t.logger == "tensorboard" and importlib.util.find_spec("tensorboard") is None:
         raise ConfigError("train.logger=tensorboard needs the tensorboard package: pip install tensorboard")
     if cfg.seed < 0 or cfg.seed + t.frames + t.num_workers > cfg.eval_seed:
@@ -78,6 +84,21 @@ def validate(cfg: DictConfig) -> None:
     for key in ("channels",):
         for width in cfg.model[key]:
             require_positive_int(width, f"model.{key}")
+
+
+def validate_ray(t: DictConfig) -> None:
+    """``train.ray``: every collector actor must fit on a Ray started here, or it would wait forever."""
+    if importlib.util.find_spec("ray") is None:
+        raise ConfigError("train.collector=ray needs the ray package: pip install ray")
+    if isinstance(t.ray.cpus_per_worker, bool) or not t.ray.cpus_per_worker > 0:
+        raise ConfigError(f"train.ray.cpus_per_worker must be positive, got {t.ray.cpus_per_worker!r}")
+    if t.ray.address is None:
+        cpus = require_positive_int(t.ray.num_cpus if t.ray.num_cpus is not None else os.cpu_count(),
+                                    "train.ray.num_cpus")  # fmt: skip
+        if t.num_workers * t.ray.cpus_per_worker > cpus:
+            raise ConfigError(f"train.num_workers ({t.num_workers}) x train.ray.cpus_per_worker "
+                              f"({t.ray.cpus_per_worker}) exceeds the {cpus} CPUs of a local Ray "
+                              "(train.ray.num_cpus): the collector actors could never all start")  # fmt: skip
 
 
 def build_network(cfg: DictConfig) -> NavQNetwork:
@@ -163,6 +184,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         frames, updates, wall = state["frames"], state["updates"], state["wall_time_s"]
         best = state.get("best", best)
         torch.set_rng_state(state["torch_rng"])
+        trim_csv_scalars(run_dir / "logs", frames)  # drop what a killed run logged after its checkpoint
         print(f"resuming from {resume} at {frames} frames")
         source = Path(resume)
         source_best = source.parent / "best.pt" if source.is_file() else source / "checkpoints" / "best.pt"
@@ -202,73 +224,63 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
         seeds = [{"seed": cfg.seed + frames + i} for i in range(t.num_workers)]
         env_fn = partial(make_training_env, env_cfg, t.torch_threads)
-        if t.num_workers == 1:
-            collector = Collector(
-                env_fn,
-                explore,
-                create_env_kwargs=seeds[0],
-                frames_per_batch=t.frames_per_batch,
-                total_frames=remaining,
-                auto_register_policy_transforms=False,
-            )
-        else:
-            collector = MultiSyncCollector(
-                [env_fn] * t.num_workers,
-                explore,
-                create_env_kwargs=seeds,
-                frames_per_batch=t.frames_per_batch,
-                total_frames=remaining,
-                auto_register_policy_transforms=False,
-            )
+        ray_cfg = OmegaConf.to_container(t.ray, resolve=True)
+        collector = make_collector(t.collector, env_fn, explore, seeds, t.frames_per_batch, remaining, ray_cfg)
 
     recent_success, recent_return, eval_metrics, evaluated_at = [], [], {}, None
     progress = tqdm(total=t.frames, initial=frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
     next_eval = (frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
     started = time.perf_counter() - wall
-    for batch in collector or []:
-        batch = batch.reshape(-1)
-        frames += batch.numel()
-        buffer.extend(batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS]))
-        egreedy.step(batch.numel())
-        done = batch["next", "done"].squeeze(-1)
-        recent_success = (recent_success + batch["next", "success"][done].squeeze(-1).tolist())[-100:]
-        recent_return = (recent_return + batch["next", "episode_reward"][done].squeeze(-1).tolist())[-100:]
+    try:
+        for batch in collect(collector) if collector is not None else []:
+            batch = batch.reshape(-1)
+            frames += batch.numel()
+            buffer.extend(batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS]))
+            egreedy.step(batch.numel())
+            done = batch["next", "done"].squeeze(-1)
+            recent_success = (recent_success + batch["next", "success"][done].squeeze(-1).tolist())[-100:]
+            recent_return = (recent_return + batch["next", "episode_reward"][done].squeeze(-1).tolist())[-100:]
 
-        if len(buffer) >= t.learning_starts:
-            for _ in range(t.updates_per_batch):
-                loss_td = loss(buffer.sample())
-                optimizer.zero_grad()
-                loss_td["loss"].backward()
-                torch.nn.utils.clip_grad_norm_(loss.parameters(), t.grad_clip)
-                optimizer.step()
-                target.step()
-                updates += 1
-            logger.log_scalar("train_loss", loss_td["loss"].item(), step=frames)
-        collector.update_policy_weights_()
+            if len(buffer) >= t.learning_starts:
+                for _ in range(t.updates_per_batch):
+                    loss_td = loss(buffer.sample())
+                    optimizer.zero_grad()
+                    loss_td["loss"].backward()
+                    torch.nn.utils.clip_grad_norm_(loss.parameters(), t.grad_clip)
+                    optimizer.step()
+                    target.step()
+                    updates += 1
+                logger.log_scalar("train_loss", loss_td["loss"].item(), step=frames)
+            sync_weights(collector)
 
-        wall = time.perf_counter() - started
-        if recent_success and done.any():
-            logger.log_scalar("train_success_rate", float(np.mean(recent_success)), step=frames)
-            logger.log_scalar("train_episode_return", float(np.mean(recent_return)), step=frames)
-        logger.log_scalar("epsilon", egreedy.eps.item(), step=frames)
-        if frames >= next_eval:
-            eval_metrics = evaluate()
-            evaluated_at = frames
-            next_eval += t.eval_every_frames
-        if frames >= next_checkpoint:
-            checkpoint()
-            next_checkpoint += t.checkpoint_every_frames
-        progress.update(batch.numel())
-        progress.set_postfix(
-            eps=f"{egreedy.eps.item():.2f}",
-            success=f"{np.mean(recent_success):.2f}" if recent_success else "-",
-            eval=f"{eval_metrics.get('success_rate', float('nan')):.2f}",
-            fps=f"{frames / max(wall, 1e-9):.0f}",
-        )
-    progress.close()
-    if collector is not None:
-        collector.shutdown()
+            wall = time.perf_counter() - started
+            if recent_success and done.any():
+                logger.log_scalar("train_success_rate", float(np.mean(recent_success)), step=frames)
+                logger.log_scalar("train_episode_return", float(np.mean(recent_return)), step=frames)
+            logger.log_scalar("epsilon", egreedy.eps.item(), step=frames)
+            if frames >= next_eval:
+                eval_metrics = evaluate()
+                evaluated_at = frames
+                next_eval += t.eval_every_frames
+            if frames >= next_checkpoint:
+                checkpoint()
+                next_checkpoint += t.checkpoint_every_frames
+            progress.update(batch.numel())
+            progress.set_postfix(
+                eps=f"{egreedy.eps.item():.2f}",
+                success=f"{np.mean(recent_success):.2f}" if recent_success else "-",
+                eval=f"{eval_metrics.get('success_rate', float('nan')):.2f}",
+                fps=f"{frames / max(wall, 1e-9):.0f}",
+            )
+    except CollectorError as err:
+        checkpoint()
+        raise CollectorError(f"{err} -- training stopped at {frames} frames with a checkpoint in {run_dir}; "
+                             f"re-run with hydra.run.dir={run_dir} to continue") from err  # fmt: skip
+    finally:
+        progress.close()
+        if collector is not None:
+            collector.shutdown()
     if evaluated_at != frames:
         eval_metrics = evaluate()
     checkpoint()
@@ -282,10 +294,15 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 
 
 @hydra.main(config_path="../conf", config_name="train_dqn", version_base="1.3")
-def main(cfg: DictConfig) -> None:
-    summary, run_dir = run_app(cfg, validate, train)
+def main(cfg: DictConfig) -> float:
+    """Train; returns the final evaluation success rate (what ``hydra/sweeper=optuna`` maximises)."""
+    try:
+        summary, run_dir = run_app(cfg, validate, train)
+    except CollectorError as err:
+        raise SystemExit(f"error: {err}") from None
     print(f"trained {summary['frames']} frames in {summary['wall_time_s']:.0f} s; "
           f"eval success {summary['eval']['successes']}/{summary['eval']['trials']}; run folder {run_dir}")  # fmt: skip
+    return summary["eval"]["success_rate"]
 
 
 if __name__ == "__main__":

@@ -122,11 +122,21 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
         ("train.eps_init=0.05", "train.eps_end"),
         ("seed=999999", "eval_seed"),
         ("env.image_size=0", "env.image_size"),
+        ("train.collector=spark", "train.collector"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         validate(compose_config("train_dqn", [override]))
+
+
+def test_ray_collector_actors_must_fit_a_local_ray(compose_config):
+    ray = ["train.collector=ray", "train.num_workers=2", "train.ray.num_cpus=1"]
+    with pytest.raises(ConfigError, match=r"train\.ray\.num_cpus"):
+        validate(compose_config("train_dqn", ray))
+    with pytest.raises(ConfigError, match=r"train\.ray\.cpus_per_worker"):
+        validate(compose_config("train_dqn", [*ray, "train.ray.cpus_per_worker=0"]))
+    validate(compose_config("train_dqn", [*ray, "train.ray.address=auto"]))  # a cluster has its own CPUs
 
 
 @pytest.mark.slow

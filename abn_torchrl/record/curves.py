@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import matplotlib
@@ -9,6 +10,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from abn_torchrl.checkpoint import write_atomic, write_text_atomic  # noqa: E402
 
 
 def read_csv_scalars(log_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -20,6 +23,27 @@ def read_csv_scalars(log_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndar
             order = np.argsort(rows[:, 0], kind="stable")
             scalars[path.stem] = (rows[order, 0], rows[order, 1])
     return scalars
+
+
+def trim_csv_scalars(log_dir: str | Path, max_step: float) -> None:
+    """Keep, in every ``scalars/*.csv`` under ``log_dir``, the complete rows up to ``max_step``.
+
+    A resumed run calls this with its checkpoint's frame count: the rows a killed run logged after its
+    last checkpoint are logged again by the resumed run, and a row cut by the kill (no newline) goes.
+    Each file is rewritten atomically.
+    """
+    for path in sorted(Path(log_dir).rglob("scalars/*.csv")):
+        text = path.read_text()
+        rows = [row for row in text.splitlines(keepends=True) if row.endswith("\n") and _step(row) <= max_step]
+        if "".join(rows) != text:
+            write_text_atomic(path, "".join(rows))
+
+
+def _step(row: str) -> float:
+    try:
+        return float(row.split(",", 1)[0])
+    except ValueError:
+        return float("inf")  # a garbled row is dropped too
 
 
 def plot_learning_curves(
@@ -48,8 +72,7 @@ def plot_learning_curves(
     if title:
         axes[0, 0].set_title(title)
     fig.tight_layout()
-    filename = Path(filename)
-    filename.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(filename)
+    image = io.BytesIO()
+    fig.savefig(image, format="png")
     plt.close(fig)
-    return filename
+    return write_atomic(filename, lambda f: f.write(image.getvalue()))

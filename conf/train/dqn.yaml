@@ -1,6 +1,12 @@
 # DQN training (python -m abn_torchrl.train_dqn). Frames are env steps summed over workers.
 frames: 300000
-num_workers: 2               # MultiSyncCollector worker processes; 1 = in-process Collector
+num_workers: 2               # collector workers (one SAPIEN scene each); 1 with multisync = in-process Collector
+collector: multisync         # multisync (processes on this machine) | ray (torchrl's RayCollector, docs/scale.md)
+ray:                         # used by collector=ray: one Ray actor per worker
+  address: null              # null: start Ray in this process; "auto" or "ray://<head>:10001": join that cluster
+  num_cpus: null             # CPUs of a Ray started here (null: all of this machine's)
+  cpus_per_worker: 1         # Ray CPUs reserved by each collector actor
+  runtime_env: null          # for a cluster, e.g. {working_dir: ., excludes: [outputs, checkpoints, .venv]}
 frames_per_batch: 64         # collected per iteration, over all workers
 buffer_size: 10000           # the paper's replay buffer of 1e4 transitions
 batch_size: 64
