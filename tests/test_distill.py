@@ -10,16 +10,12 @@ import pytest
 import torch
 
 from abn_torchrl.config import ConfigError
-from abn_torchrl.distill import distill, load_branch, validate
+from abn_torchrl.distill import load_branch, validate
 from abn_torchrl.train_dqn import load_dqn_network
 
 
-def test_distillation_writes_branch_metrics_and_figures(compose_config, tiny_dqn_run, tmp_path):
-    overrides = [f"dqn_checkpoint={tiny_dqn_run}", "distill.frames=300", "distill.epochs=2", "distill.milestones=[1]",
-                 "maps.sweep_images=6", "maps.gif_max_steps=4"]  # fmt: skip
-    cfg = compose_config("distill", overrides)
-    validate(cfg)
-    result = distill(cfg, tmp_path)
+def test_distillation_writes_branch_metrics_and_figures(tiny_dqn_run, tiny_distill_run):
+    tmp_path, result = tiny_distill_run
     saved = json.loads((tmp_path / "distill.json").read_text())
     assert saved["validation"]["states"] > 0 and 0 <= saved["validation"]["agreement"] <= 1
     assert set(saved["validation"]["per_action"]) == {"forward", "turn_left", "turn_right"}

@@ -1,0 +1,311 @@
+"""``python -m abn_torchrl.explain [runs=...]``: how faithful each saliency method is to the DQN.
+
+For every (DQN, attention branch) pair in ``runs``: visit held-out states with the DQN -> compute
+each method's map of the DQN's greedy action -> deletion and insertion curves scored by the frozen
+DQN (accuracy and RISE's probability) and by the branch's own output -> AUCs with stratified
+bootstrap intervals and paired tests against the attention map, pooled over the runs -> the
+model-randomisation sanity check -> ``explain.json``, ``auc.md``, curve plots and map grids.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import hydra
+import numpy as np
+import torch
+from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from abn_torchrl.app import run_app
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
+from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_positive_int
+from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, sweep_picks, train_branch
+from abn_torchrl.envs.home_nav import ACTION_NAMES
+from abn_torchrl.explain.metrics import MODES, auc, causal_curve
+from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
+from abn_torchrl.explain.saliency import METHODS, make_saliency
+from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
+from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
+from abn_torchrl.train_dqn import load_dqn_network
+
+SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
+REFERENCE = "attention"
+TARGET_BASELINES = ("visual_backprop", "random")
+CHUNK = 64
+
+
+def validate(cfg: DictConfig) -> None:
+    e = cfg.explain
+    for key in ("states", "step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
+        require_positive_int(e[key], f"explain.{key}")
+    if e.states > 500 and e.states % 500:
+        raise ConfigError(f"explain.states ({e.states}) must be at most 500 or a multiple of 500 (collector batches)")
+    if e.states < 2:
+        raise ConfigError("explain.states must be at least 2 (the intervals resample states)")
+    require_choices(e.methods, METHODS, "explain.methods")
+    if REFERENCE not in e.methods:
+        raise ConfigError(f"explain.methods must include {REFERENCE!r}, the map the baselines are compared with")
+    for key in ("temperature", "smoothgrad_noise", "perturbation_sigma"):
+        if not e[key] > 0:
+            raise ConfigError(f"explain.{key} must be positive, got {e[key]!r}")
+    if not 0 <= e.epsilon <= 1:
+        raise ConfigError(f"explain.epsilon must be in [0, 1], got {e.epsilon}")
+    for key in ("states", "frames", "epochs"):
+        require_positive_int(e.sanity[key], f"explain.sanity.{key}")
+    if not cfg.runs:
+        raise ConfigError("runs must name at least one (dqn, branch) checkpoint pair")
+    inputs = {}
+    for name, run in cfg.runs.items():
+        for key, kind in (("dqn", "dqn"), ("branch", "attention_branch")):
+            if run.get(key) is None:
+                raise ConfigError(f"runs.{name}.{key} is missing")
+            try:
+                state = load_checkpoint(run[key], kind)
+            except CheckpointError as err:
+                raise ConfigError(f"runs.{name}.{key}: {err}") from None
+            if kind == "dqn":
+                inputs[name] = (state["config"]["env"]["input"], state["config"]["env"]["image_size"])
+    if len(set(inputs.values())) > 1:
+        raise ConfigError(f"runs must share one input type and image size to be pooled, got {inputs}")
+
+
+def forward_chunks(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor):
+    """The DQN's Q-values and the branch's logits, in chunks."""
+    with torch.no_grad():
+        outputs = [model(i, s) for i, s in zip(images.split(256), subgoals.split(256), strict=True)]
+    return torch.cat([o[0] for o in outputs]), torch.cat([o[3] for o in outputs])
+
+
+def score_function(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor, temperature: float):
+    """Images (N, C, H, W) -> the four :data:`SCORES` (N, 4), each against the decision that the DQN
+    or the branch took on the unperturbed ``images``; the sub-goals stay fixed."""
+    q, logits = forward_chunks(model, images, subgoals)
+    dqn_action, branch_action = q.argmax(-1), logits.argmax(-1)
+
+    def score(perturbed: torch.Tensor) -> torch.Tensor:
+        q, logits = forward_chunks(model, perturbed, subgoals)
+        return torch.stack([
+            (q.argmax(-1) == dqn_action).float(),
+            (q / temperature).softmax(-1).gather(-1, dqn_action[:, None])[:, 0],
+            (logits.argmax(-1) == branch_action).float(),
+            logits.softmax(-1).gather(-1, branch_action[:, None])[:, 0],
+        ], dim=-1)  # fmt: skip
+
+    return score
+
+
+def saliency_maps(method, images: torch.Tensor, subgoals: torch.Tensor) -> tuple[torch.Tensor, float]:
+    """Maps of every state, in chunks, and the seconds spent per map."""
+    start = time.perf_counter()
+    maps = torch.cat([method(i, s).detach() for i, s in zip(images.split(CHUNK), subgoals.split(CHUNK), strict=True)])
+    return maps.float(), (time.perf_counter() - start) / len(images)
+
+
+def method_options(e: DictConfig, seed: int) -> dict:
+    return {"seed": seed, "smoothgrad_samples": e.smoothgrad_samples, "smoothgrad_noise": e.smoothgrad_noise,
+            "ig_steps": e.ig_steps, "perturbation_sigma": e.perturbation_sigma,
+            "perturbation_stride": e.perturbation_stride}  # fmt: skip
+
+
+def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch.Tensor, subgoals: torch.Tensor,
+                        cfg: DictConfig) -> dict:  # fmt: skip
+    """Per method: all maps, seconds per map, and per mode the per-state AUCs (N, 4) and mean curve."""
+    e = cfg.explain
+    score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), images, subgoals, e.temperature)
+    results = {}
+    for name in tqdm(e.methods, desc="explain: deletion / insertion", unit="method"):
+        method = make_saliency(name, dqn, branch, **method_options(e, cfg.seed))
+        maps, seconds = saliency_maps(method, images, subgoals)
+        results[name] = {"maps": maps, "seconds_per_map": seconds}
+        for mode in MODES:
+            curves = causal_curve(score, images, maps, mode, e.step)
+            results[name][mode] = {"auc": auc(curves).numpy(), "mean_curve": curves.mean(0).numpy()}
+    return results
+
+
+def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, images: torch.Tensor,
+                 subgoals: torch.Tensor, picks: torch.Tensor, cfg: DictConfig, out_dir: Path) -> dict:  # fmt: skip
+    """Spearman correlation between each method's maps and those of a randomised model: (a) the
+    branch re-initialised; (b) the DQN trunk re-initialised and a branch retrained on its actions;
+    VisualBackProp and Grad-CAM on the randomised-trunk DQN. Over the first ``sanity.states``
+    states; the maps of the states ``picks`` are returned for the figure."""
+    s, seed = cfg.explain.sanity, cfg.seed
+    n = min(s.states, len(images))
+    images, subgoals = torch.cat([images[:n], images[picks]]), torch.cat([subgoals[:n], subgoals[picks]])
+    random_dqn = with_random_trunk(dqn, seed).eval()
+    dataset = collect_dataset(dqn, env_cfg, s.frames, cfg.explain.epsilon, seed + 500_000)
+    with torch.no_grad():
+        dataset["dqn_features"] = torch.cat([random_dqn.features(c["image"], c["subgoal_features"])
+                                             for c in dataset.split(1024)])  # fmt: skip
+        dataset["action_value"] = random_dqn.q_values(dataset["dqn_features"])
+    train, val = split_by_episode(dataset, cfg.distill.val_fraction, seed)
+    retrain_cfg = OmegaConf.create({"seed": seed, "dqn_checkpoint": "a DQN with a re-initialised trunk",
+                                    "distill": OmegaConf.to_container(cfg.distill) | {
+                                        "epochs": s.epochs, "milestones": list(s.milestones)}})  # fmt: skip
+    random_branch, history = train_branch(random_dqn, train, val, retrain_cfg, out_dir)
+    tests = {
+        "attention: branch randomised": ("attention", (dqn, branch), (dqn, reinitialised(branch, seed).eval())),
+        "attention: DQN trunk randomised, branch retrained": ("attention", (dqn, branch), (random_dqn, random_branch)),
+        "visual_backprop: DQN trunk randomised": ("visual_backprop", (dqn, None), (random_dqn, None)),
+        "grad_cam: DQN trunk randomised": ("grad_cam", (dqn, None), (random_dqn, None)),
+    }
+    pairs, result = {}, {"retrained_branch_agreement": history[-1]["val_agreement"], "tests": {}}
+    for test, (method, original, randomised) in tests.items():
+        maps = [saliency_maps(make_saliency(method, *models, seed=seed), images, subgoals)[0]
+                for models in (original, randomised)]  # fmt: skip
+        rho = spearman_per_map(maps[0][:n], maps[1][:n])
+        result["tests"][test] = {"spearman_mean": float(rho.mean()), "spearman_median": float(np.median(rho)),
+                                 "states": n}  # fmt: skip
+        pairs[test] = (maps[0][n:].numpy(), maps[1][n:].numpy())
+    return result | {"figure_pairs": pairs}
+
+
+def pooled_statistics(per_run: dict[str, dict], cfg: DictConfig) -> tuple[dict, dict]:
+    """Mean AUC with a 95 % interval per method, mode and score over all runs' states (resampled
+    within each run), and the paired comparison of the attention map with every other method."""
+    e = cfg.explain
+    strata = np.concatenate([np.full(len(next(iter(r.values()))["deletion"]["auc"]), i)
+                             for i, r in enumerate(per_run.values())])  # fmt: skip
+
+    def pooled(method: str, mode: str) -> np.ndarray:
+        return np.concatenate([r[method][mode]["auc"] for r in per_run.values()])
+
+    intervals, paired = {}, {}
+    for method in e.methods:
+        intervals[method] = {mode: {score: bootstrap_mean(pooled(method, mode)[:, k], strata, e.bootstrap, seed=k)
+                                    for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
+        if method != REFERENCE:
+            paired[method] = {mode: {score: paired_comparison(pooled(REFERENCE, mode)[:, k],
+                                                              pooled(method, mode)[:, k], strata, e.bootstrap, seed=k)
+                                     for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
+    return intervals, paired
+
+
+def target_check(intervals: dict) -> dict:
+    """Per baseline and score: is the attention map's deletion AUC lower and its insertion AUC
+    higher, with non-overlapping 95 % intervals?"""
+    out = {}
+    for baseline in (b for b in TARGET_BASELINES if b in intervals):
+        for score in ("dqn_accuracy", "dqn_probability"):
+            ours, theirs = intervals[REFERENCE], intervals[baseline]
+            out[f"{baseline}/{score}"] = {
+                "deletion_lower": ours["deletion"][score]["high"] < theirs["deletion"][score]["low"],
+                "insertion_higher": ours["insertion"][score]["low"] > theirs["insertion"][score]["high"],
+            }
+    return out
+
+
+def auc_table(intervals: dict, paired: dict, per_run: dict, seconds: dict) -> str:
+    def cell(x: dict) -> str:
+        return f"{x['mean']:.3f} [{x['low']:.3f}, {x['high']:.3f}]"
+
+    lines = ["## AUC, mean over states [95 % bootstrap interval]", "",
+             "Deletion: lower is better. Insertion: higher is better. Scored by the frozen DQN (accuracy = "
+             "still picks its action; probability = softmax of its Q-values at that action) and by the branch.", "",
+             "| method | deletion, DQN accuracy | deletion, DQN probability | insertion, DQN accuracy | "
+             "insertion, DQN probability | deletion, branch accuracy | insertion, branch accuracy | s per map |",
+             "|---|---|---|---|---|---|---|---:|"]  # fmt: skip
+    for method, iv in intervals.items():
+        cells = [cell(iv[m][s]) for m, s in [("deletion", "dqn_accuracy"), ("deletion", "dqn_probability"),
+                 ("insertion", "dqn_accuracy"), ("insertion", "dqn_probability"), ("deletion", "branch_accuracy"),
+                 ("insertion", "branch_accuracy")]]  # fmt: skip
+        lines.append(f"| {method} | " + " | ".join(cells) + f" | {seconds[method]:.4f} |")
+    lines += ["", f"## Paired: {REFERENCE} minus baseline, same states (mean [95 % interval], Wilcoxon p)", "",
+              "| baseline | deletion, DQN accuracy | deletion, DQN probability | insertion, DQN accuracy | "
+              "insertion, DQN probability |", "|---|---|---|---|---|"]  # fmt: skip
+    for method, by_mode in paired.items():
+        cells = []
+        for mode, score in [("deletion", "dqn_accuracy"), ("deletion", "dqn_probability"),
+                            ("insertion", "dqn_accuracy"), ("insertion", "dqn_probability")]:  # fmt: skip
+            d = by_mode[mode][score]
+            p = "n/a" if d["wilcoxon_p"] is None else f"{d['wilcoxon_p']:.1e}"
+            cells.append(f"{d['mean_difference']:+.3f} [{d['low']:+.3f}, {d['high']:+.3f}], p={p}")
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    lines += ["", "## Per run: mean AUC (DQN probability), deletion / insertion", "",
+              "| method | " + " | ".join(per_run) + " |", "|---|" + "---|" * len(per_run)]  # fmt: skip
+    for method in intervals:
+        cells = [f"{r[method]['deletion']['auc'][:, 1].mean():.3f} / {r[method]['insertion']['auc'][:, 1].mean():.3f}"
+                 for r in per_run.values()]  # fmt: skip
+        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def sanity_table(sanity: dict) -> str:
+    lines = ["## Sanity check: Spearman correlation of maps with those of a randomised model", "",
+             "A faithful method loses the correlation (near 0) when the model it explains is randomised.", "",
+             "| run | test | mean rho | median rho | states |", "|---|---|---:|---:|---:|"]  # fmt: skip
+    for run, result in sanity.items():
+        for test, r in result["tests"].items():
+            lines.append(f"| {run} | {test} | {r['spearman_mean']:.3f} | {r['spearman_median']:.3f} | {r['states']} |")
+    lines += ["", "Validation agreement of the branch retrained on the randomised-trunk DQN: " + ", ".join(
+        f"{run} {r['retrained_branch_agreement']:.3f}" for run, r in sanity.items())]  # fmt: skip
+    return "\n".join(lines) + "\n"
+
+
+def explain(cfg: DictConfig, run_dir: Path) -> dict:
+    torch.set_num_threads(cfg.torch_threads)
+    e = cfg.explain
+    per_run, sanity, meta = {}, {}, {}
+    for name, run in cfg.runs.items():
+        dqn, train_cfg = load_dqn_network(run.dqn)
+        branch = load_branch(run.branch, dqn)
+        env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
+        states = collect_dataset(dqn, env_cfg, e.states, e.epsilon, cfg.seed)
+        images, subgoals = states["image"], states["subgoal_features"]
+        per_run[name] = faithfulness_of_run(dqn, branch, images, subgoals, cfg)
+        picks = sweep_picks(states["collector", "traj_ids"], e.examples)
+        actions = [ACTION_NAMES[a] for a in dqn(images[picks], subgoals[picks]).argmax(-1)]
+        save_saliency_grid(run_dir / name / "examples.png", images[picks].numpy(),
+                           {m: r["maps"][picks].numpy() for m, r in per_run[name].items()}, actions,
+                           env_cfg["input"])  # fmt: skip
+        sanity[name] = sanity_check(dqn, branch, env_cfg, images, subgoals, picks, cfg, run_dir / name / "sanity")
+        pairs = sanity[name].pop("figure_pairs")
+        save_sanity_maps(
+            run_dir / name / "sanity.png",
+            images[picks].numpy(),
+            pairs,
+            {t: r["spearman_mean"] for t, r in sanity[name]["tests"].items()},
+            env_cfg["input"],
+        )
+        meta[name] = {"dqn": str(run.dqn), "branch": str(run.branch), "input": env_cfg["input"], "states": len(images)}
+
+    intervals, paired = pooled_statistics(per_run, cfg)
+    seconds = {m: float(np.mean([r[m]["seconds_per_map"] for r in per_run.values()])) for m in e.methods}
+    for mode in MODES:
+        mean_curves = {m: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0) for m in e.methods}
+        aucs = {m: np.array([intervals[m][mode][s]["mean"] for s in SCORES]) for m in e.methods}
+        save_causal_curves(
+            run_dir / f"{mode}.png",
+            {m: c[:, :2] for m, c in mean_curves.items()},
+            {m: a[:2] for m, a in aucs.items()},
+            mode,
+            ["DQN accuracy", "DQN probability"],
+        )
+    result = {
+        "runs": meta, "scores": SCORES, "auc": intervals, "paired_with_attention": paired,
+        "target": target_check(intervals), "sanity": sanity, "seconds_per_map": seconds,
+        "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
+                            for mode in MODES} for m in e.methods},
+        "config": OmegaConf.to_container(cfg, resolve=True),
+    }  # fmt: skip
+    write_text_atomic(run_dir / "auc.md", auc_table(intervals, paired, per_run, seconds) + "\n" + sanity_table(sanity))
+    write_text_atomic(run_dir / "explain.json", json.dumps(result, indent=2))
+    return result
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="explain", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    result, run_dir = run_app(cfg, validate, explain)
+    ours = result["auc"][REFERENCE]
+    print(
+        f"attention AUC (DQN probability): deletion {ours['deletion']['dqn_probability']['mean']:.3f}, "
+        f"insertion {ours['insertion']['dqn_probability']['mean']:.3f}; results in {run_dir}"
+    )
+
+
+if __name__ == "__main__":
+    main()

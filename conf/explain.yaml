@@ -1,0 +1,17 @@
+# python -m abn_torchrl.explain [runs=semantic_seeds] [preset=quick|paper]: how faithful each saliency
+# method is to the frozen DQN's decisions (deletion / insertion, intervals, sanity check).
+defaults:
+  - explain: default
+  - distill: default         # the sanity check retrains a branch with distill's optimiser settings
+  - runs: semantic           # conf/runs/: the (dqn, branch) checkpoint pairs, by name
+  - _self_
+  - preset: null
+
+seed: 4000000                # held-out episodes: disjoint from training, evaluation and distillation seeds
+torch_threads: 1
+
+hydra:
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_explain
+  job:
+    chdir: false

@@ -1,0 +1,18 @@
+# Explanation quality (python -m abn_torchrl.explain; see docs/explain.md).
+states: 1000               # held-out states per DQN, visited by running it (at most 500 or a multiple of 500)
+epsilon: 0.05              # random actions while visiting them, for coverage (the DQN's greedy action is explained)
+methods: [attention, attention_action, visual_backprop, grad_cam, smoothgrad, integrated_gradients, perturbation, random]
+step: 128                  # pixels moved per deletion / insertion step (of 64 x 64 = 4096: 32 steps)
+temperature: 1.0           # RISE's probability score: softmax(Q / temperature) at the original action
+bootstrap: 2000            # resamples for the 95 % intervals
+examples: 6                # states in the grid of example maps
+smoothgrad_samples: 16
+smoothgrad_noise: 0.15     # noise std in image units (inputs are in [0, 1])
+ig_steps: 32
+perturbation_sigma: 5.0    # Greydanus et al.: Gaussian patch of sigma 5 px ...
+perturbation_stride: 4     # ... centred every 4 px
+sanity:
+  states: 200              # held-out states whose maps are compared with the randomised model's
+  frames: 5000             # states to retrain a branch on the DQN with a randomised trunk
+  epochs: 30
+  milestones: [15, 22]

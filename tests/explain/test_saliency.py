@@ -1,0 +1,68 @@
+"""Every saliency method on a small navigation DQN: shapes, finiteness, what each one reads."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+
+from abn_torchrl.explain.saliency import METHODS, gaussian_blur, make_saliency
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
+
+
+@pytest.fixture(scope="module")
+def model():
+    torch.manual_seed(0)
+    dqn = NavQNetwork(in_channels=3, channels=(8, 16, 16), hidden=32, image_size=32).eval()
+    branch = AttentionBranch(dqn.feature_channels, hidden=(8,)).eval()
+    images, subgoals = torch.rand(5, 3, 32, 32), torch.rand(5, 2)
+    return dqn, branch, images, subgoals
+
+
+@pytest.mark.parametrize("name", METHODS)
+def test_every_method_returns_finite_maps_of_the_input_size(model, name):
+    dqn, branch, images, subgoals = model
+    method = make_saliency(name, dqn, branch, smoothgrad_samples=3, ig_steps=4, perturbation_stride=8)
+    maps = method(images, subgoals)
+    assert maps.shape == (5, 32, 32) and torch.isfinite(maps).all()
+    assert not maps.requires_grad
+    assert maps.flatten(1).std(1).gt(0).all(), "a map without any ranking of pixels"
+
+
+def test_attention_is_the_explained_policys_map(model):
+    dqn, branch, images, subgoals = model
+    expected = ExplainedQNetwork(dqn, branch, "mean")(images, subgoals)[-1]
+    assert torch.equal(make_saliency("attention", dqn, branch)(images, subgoals), expected)
+
+
+def test_random_maps_are_seeded(model):
+    dqn, _, images, subgoals = model
+    a, b = make_saliency("random", dqn, seed=3), make_saliency("random", dqn, seed=3)
+    first = a(images, subgoals)
+    assert torch.equal(first, b(images, subgoals)) and not torch.equal(first, a(images, subgoals))
+
+
+def test_gradient_methods_explain_the_greedy_action(model):
+    dqn, _, images, subgoals = model
+    image = images[:1].clone().requires_grad_(True)
+    q = dqn(image, subgoals[:1])
+    q[0, q.argmax()].backward()
+    by_hand = image.grad.abs().amax(1)
+    smooth = make_saliency("smoothgrad", dqn, smoothgrad_samples=1, smoothgrad_noise=1e-6)(images[:1], subgoals[:1])
+    torch.testing.assert_close(smooth, by_hand, rtol=1e-3, atol=1e-6)
+
+
+def test_blur_keeps_constant_images_and_smooths_edges():
+    flat = torch.full((1, 2, 9, 9), 0.7)
+    assert torch.allclose(gaussian_blur(flat, 2.0), flat)
+    edge = torch.zeros(1, 1, 9, 9)
+    edge[..., 4:] = 1
+    blurred = gaussian_blur(edge, 1.5)
+    assert 0 < blurred[0, 0, 4, 3] < 1 and blurred.shape == edge.shape
+
+
+def test_unknown_methods_and_missing_branch_are_clear_errors(model):
+    dqn = model[0]
+    with pytest.raises(ValueError, match="must be one of"):
+        make_saliency("lime", dqn)
+    with pytest.raises(ValueError, match="needs an attention branch"):
+        make_saliency("attention", dqn)

@@ -1,0 +1,64 @@
+"""``python -m abn_torchrl.explain`` end to end at a small size, and its config checks."""
+
+from __future__ import annotations
+
+import json
+
+import imageio.v2 as imageio
+import numpy as np
+import pytest
+
+from abn_torchrl.config import ConfigError
+from abn_torchrl.explain.saliency import METHODS
+from abn_torchrl.faithfulness import SCORES, explain, validate
+
+SMALL = ["explain.states=40", "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
+         "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
+         "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=1",
+         "explain.sanity.milestones=[1]"]  # fmt: skip
+
+
+def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
+    branch = tiny_distill_run[0] / "checkpoints" / "attention_branch.pt"
+    return ["~runs", f"+runs.a.dqn={tiny_dqn_run}", f"+runs.a.branch={branch}",
+            f"+runs.b.dqn={tiny_dqn_run}", f"+runs.b.branch={branch}"]  # fmt: skip
+
+
+def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_dqn_run, tiny_distill_run, tmp_path):
+    cfg = compose_config("explain", runs(tiny_dqn_run, tiny_distill_run) + SMALL)
+    validate(cfg)
+    explain(cfg, tmp_path)
+    saved = json.loads((tmp_path / "explain.json").read_text())
+    assert set(saved["auc"]) == set(METHODS) and set(saved["paired_with_attention"]) == set(METHODS) - {"attention"}
+    for method in METHODS:
+        for mode in ("deletion", "insertion"):
+            for score in SCORES:
+                interval = saved["auc"][method][mode][score]
+                assert 0 <= interval["low"] <= interval["mean"] <= interval["high"] <= 1
+            curve = np.array(saved["mean_curves"][method][mode])
+            assert curve.shape == (16 * 16 // 32 + 1, 4)
+        assert saved["seconds_per_map"][method] >= 0
+    deletion_start = np.array(saved["mean_curves"]["attention"]["deletion"])[0]
+    assert deletion_start[0] == 1.0 and deletion_start[2] == 1.0  # unperturbed: both keep their own decision
+    assert saved["runs"]["a"]["states"] == 40 and set(saved["sanity"]) == {"a", "b"}
+    for test in saved["sanity"]["a"]["tests"].values():
+        assert -1 <= test["spearman_mean"] <= 1 and test["states"] == 20
+    table = (tmp_path / "auc.md").read_text()
+    assert all(f"| {m} |" in table for m in METHODS) and "Wilcoxon" in table and "Sanity check" in table
+    for png in ("deletion.png", "insertion.png", "a/examples.png", "a/sanity.png"):
+        image = imageio.imread(tmp_path / png)
+        assert image.shape[0] > 100 and np.std(image) > 0
+
+
+BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", "explain.methods"),
+       ("explain.methods=[random]", "must include 'attention'"), ("explain.temperature=0", "explain.temperature"),
+       ("explain.states=700", "explain.states"), ("explain.sanity.epochs=0", "explain.sanity.epochs"),
+       ("runs.semantic.dqn=missing.pt", "runs.semantic.dqn"),
+       ("+runs.other.dqn=checkpoints/dqn_rgb.pt", "runs.other.branch is missing"),
+       ("+runs.other={dqn: checkpoints/dqn_rgb.pt, branch: checkpoints/attention_rgb.pt}", "share one input type")]  # fmt: skip
+
+
+@pytest.mark.parametrize(("override", "key"), BAD)
+def test_bad_explain_configs_fail_fast(compose_config, override, key):
+    with pytest.raises(ConfigError, match=key):
+        validate(compose_config("explain", [override]))
