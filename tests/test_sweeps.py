@@ -1,0 +1,63 @@
+"""Hydra launchers and sweepers on train_dqn: the Slurm, joblib and Optuna configs compose, and an Optuna
+search runs its trials through the submitit launcher (``submitit_local``, the Slurm launcher's local twin),
+maximising the success rate train_dqn's main returns; the sweep summary reads the folder."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+from hydra import compose, initialize_config_dir
+
+from abn_torchrl.config import CONF_DIR
+from abn_torchrl.sweep_summary import main as summarize_sweep
+
+TINY = [
+    "env.layout=[empty_room]", "env.image_size=16", "env.max_steps=20", "model.channels=[8,8,8]", "model.hidden=16",
+    "train.frames=64", "train.num_workers=1", "train.frames_per_batch=32", "train.batch_size=16",
+    "train.learning_starts=32", "train.eval_episodes=1",
+]  # fmt: skip
+SEARCHED = {"train.lr", "train.target_update_interval", "train.eps_frames", "train.eps_end"}
+
+
+def hydra_config(overrides: list[str]):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name="train_dqn", overrides=overrides, return_hydra_config=True).hydra
+
+
+def test_the_slurm_launcher_config_has_the_keys_users_override():
+    launcher = hydra_config(["hydra/launcher=slurm", "hydra.launcher.partition=cpu"]).launcher
+    assert launcher._target_.endswith("submitit_launcher.SlurmLauncher")
+    assert launcher.partition == "cpu" and launcher.cpus_per_task == 3 and launcher.timeout_min == 120
+    assert launcher.submitit_folder.endswith("/.submitit/%j")
+
+
+def test_the_optuna_sweep_searches_lr_target_update_and_epsilon():
+    cfg = hydra_config(["+sweep=optuna_dqn", "hydra/launcher=joblib"])
+    assert cfg.sweeper._target_.endswith("OptunaSweeper") and cfg.sweeper.direction == "maximize"
+    assert set(cfg.sweeper.params) == SEARCHED
+    assert cfg.launcher._target_.endswith("JoblibLauncher")
+
+
+@pytest.mark.slow
+def test_an_optuna_search_through_submitit_maximises_the_returned_success_rate(tmp_path):
+    sweep = tmp_path / "optuna"
+    command = [sys.executable, "-m", "abn_torchrl.train_dqn", "-m", "+sweep=optuna_dqn", *TINY,
+               "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=2", "hydra/launcher=submitit_local",
+               "hydra.launcher.timeout_min=10", f"hydra.sweep.dir={sweep}"]  # fmt: skip
+    subprocess.run(command, check=True, capture_output=True, timeout=400)
+    assert any((sweep / ".submitit").iterdir())
+    results = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
+    assert set(results["best_params"]) == SEARCHED
+    rates = [json.loads((sweep / job / "train.json").read_text())["eval"]["success_rate"] for job in ("0", "1")]
+    assert results["best_value"] == max(rates)
+
+    assert summarize_sweep([str(sweep)]) == 0
+    summary = json.loads((sweep / "summary.json").read_text())
+    assert len(summary["runs"]) == 2 and not summary["unfinished"]
+    assert summary["sweep"]["launcher"] == "LocalLauncher" and summary["sweep"]["sweeper"] == "OptunaSweeper"
+    assert summary["sweep"]["optuna"]["best_value"] == results["best_value"]
+    assert "Optuna best: eval success" in (sweep / "summary.md").read_text()
