@@ -38,7 +38,8 @@ TARGET_BASELINES = ("visual_backprop", "random")
 CHUNK = 64
 
 
-def validate(cfg: DictConfig) -> None:
+def validate_settings(cfg: DictConfig) -> None:
+    """Check the ``explain`` group (the pipeline checks it before its checkpoints exist)."""
     e = cfg.explain
     for key in ("states", "step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
         require_positive_int(e[key], f"explain.{key}")
@@ -56,6 +57,10 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"explain.epsilon must be in [0, 1], got {e.epsilon}")
     for key in ("states", "frames", "epochs"):
         require_positive_int(e.sanity[key], f"explain.sanity.{key}")
+
+
+def validate(cfg: DictConfig) -> None:
+    validate_settings(cfg)
     if not cfg.runs:
         raise ConfigError("runs must name at least one (dqn, branch) checkpoint pair")
     inputs = {}

@@ -7,6 +7,8 @@
    paper's Table I, sim column) and trajectory plots.
 4. ``attention``: distil an attention branch on the frozen DQN into ``attention/`` (branch
    checkpoint, ``distill.json``, ``maps/``: per-action averages, sub-goal sweep, rollout GIFs).
+5. ``explain``: explanation quality into ``explain/``: deletion / insertion of every saliency
+   method with intervals, the sanity check (``explain.json``, ``auc.md``, curves, map grids).
 """
 
 from __future__ import annotations
@@ -30,6 +32,8 @@ from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.evaluate import evaluate_checkpoint, write_navigation
+from abn_torchrl.faithfulness import explain
+from abn_torchrl.faithfulness import validate_settings as validate_explain_settings
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
 from abn_torchrl.train_dqn import train
@@ -53,6 +57,7 @@ def validate(cfg: DictConfig) -> None:
             raise ConfigError(f"dqn_checkpoint: {err}") from None
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     validate_distill(cfg)
+    validate_explain_settings(cfg)
 
 
 def tour(cfg: DictConfig, run_dir: Path) -> dict:
@@ -116,6 +121,15 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
                                     "maps": cfg.maps, "torch_threads": cfg.train.torch_threads})  # fmt: skip
     branch = distill(distill_cfg, run_dir / "attention")
     print(f"attention branch: validation agreement with the DQN {branch['validation']['agreement']:.3f}")
+    branch_checkpoint = run_dir / "attention" / "checkpoints" / "attention_branch.pt"
+    explain_cfg = OmegaConf.create({"explain": cfg.explain, "distill": cfg.distill, "seed": cfg.explain_seed,
+                                    "runs": {"pipeline": {"dqn": str(checkpoint), "branch": str(branch_checkpoint)}},
+                                    "torch_threads": cfg.train.torch_threads})  # fmt: skip
+    quality = explain(explain_cfg, run_dir / "explain")["auc"]["attention"]
+    print(
+        f"explanation quality: attention deletion AUC {quality['deletion']['dqn_probability']['mean']:.3f}, "
+        f"insertion AUC {quality['insertion']['dqn_probability']['mean']:.3f} (DQN probability)"
+    )
     print(f"results in {run_dir}")
 
 

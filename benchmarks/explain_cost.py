@@ -1,10 +1,11 @@
-"""Cost of explaining: the explained policy (DQN action + attention map in one forward) against the
-plain DQN forward, at batch 1 and batch 64, side by side in one run.
+"""Cost of explaining: the explained policy (DQN action + attention map in one forward), then one map
+and 64 maps of every saliency method, each against the plain DQN forward of the same batch, side by
+side in one run.
 
     python benchmarks/explain_cost.py [--dqn checkpoints/dqn_semantic.pt --branch checkpoints/attention_semantic.pt]
 
 Without checkpoints it times freshly initialised networks of the default sizes (the cost does not
-depend on the weights). Prints medians over ``--repeats`` timed calls and their ratio.
+depend on the weights). Prints medians over ``--repeats`` timed calls (fewer for the slow methods) and their ratios.
 """
 
 from __future__ import annotations
@@ -16,7 +17,10 @@ import time
 import torch
 from tensordict import TensorDict
 
+from abn_torchrl.explain.saliency import METHODS, make_saliency
 from abn_torchrl.modules import AttentionBranch, NavQNetwork, make_explained_policy, make_q_actor
+
+SLOW = ("smoothgrad", "integrated_gradients", "perturbation")
 
 
 def median_ms(fn, repeats: int) -> float:
@@ -62,6 +66,19 @@ def main() -> None:
     print("|---:|---:|---:|---:|")
     for batch, t_plain, t_explained in rows:
         print(f"| {batch} | {t_plain:.3f} | {t_explained:.3f} | {t_explained / t_plain:.2f} |")
+
+    print("\n| method | 1 map [ms] | ratio to DQN forward | 64 maps [ms] | ratio to DQN forward |")
+    print("|---|---:|---:|---:|---:|")
+    plain_ms = {batch: t_plain for batch, t_plain, _ in rows}
+    for name in METHODS:
+        method = make_saliency(name, dqn, branch)
+        cells = []
+        for batch in (1, 64):
+            images, subgoals = torch.rand(batch, channels, size, size), torch.rand(batch, 2)
+            repeats = max(3, args.repeats // (20 if name in SLOW else 1))
+            t = median_ms(lambda i=images, s=subgoals, m=method: m(i, s), repeats)
+            cells += [f"{t:.3f}", f"{t / plain_ms[batch]:.1f}"]
+        print(f"| {name} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ defaults:
   - train: dqn
   - distill: default
   - maps: default
+  - explain: default
   - _self_
   - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
 
@@ -13,6 +14,7 @@ eval_seed: 1000000           # the training run's periodic evaluation episodes
 resume: null
 dqn_checkpoint: null         # evaluate this checkpoint (e.g. checkpoints/dqn_semantic.pt) instead of training
 distill_seed: 3000000        # attention-branch dataset episodes
+explain_seed: 4000000        # held-out episodes of the explanation-quality stage
 evaluate:
   trials: 50
   seed: 2000000              # held-out navigation trials

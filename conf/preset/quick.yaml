@@ -14,3 +14,13 @@ distill:
   frames: 5000
   epochs: 20
   milestones: [10, 15]
+explain:
+  states: 300
+  bootstrap: 1000
+  smoothgrad_samples: 8
+  ig_steps: 16
+  sanity:
+    states: 100
+    frames: 1000
+    epochs: 10
+    milestones: [5, 8]

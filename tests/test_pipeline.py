@@ -1,0 +1,20 @@
+"""The pipeline's config is checked as a whole before its first stage."""
+
+from __future__ import annotations
+
+import pytest
+
+from abn_torchrl.config import ConfigError
+from abn_torchrl.pipeline import validate
+
+
+@pytest.mark.parametrize("preset", ["quick", "paper"])
+def test_presets_are_valid(compose_config, preset):
+    validate(compose_config("pipeline", [f"preset={preset}"]))
+
+
+@pytest.mark.parametrize(("override", "key"), [("explain.step=0", "explain.step"), ("distill.lr=-1", "distill.lr"),
+                                               ("tour.seeds=[]", "tour.seeds")])  # fmt: skip
+def test_a_bad_value_of_any_stage_fails_before_the_first(compose_config, override, key):
+    with pytest.raises(ConfigError, match=key):
+        validate(compose_config("pipeline", [override]))
