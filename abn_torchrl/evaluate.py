@@ -159,7 +159,8 @@ def write_navigation(results: list[dict], run_dir: Path, trials: int, seed: int,
     real = real_trials is not None and any(r.get("column") == "real" for r in results)
     if real:
         header = (f"Table I: Sim. {trials} trials, Real (proxy) the first {min(real_trials, trials)} trials "
-                  f"(as the paper's 10 real runs); {seeds}, the same episodes in both columns.\n\n")  # fmt: skip
+                  f"(as the paper's 10 real runs); {seeds} in both columns (the real proxy's layout shifts change "
+                  "the start and goal each seed draws).\n\n")  # fmt: skip
         full = navigation_table(results, extra=True)
         table = header + table + f"\nEvery trial ({trials} per column, for statistics):\n\n" + full
     else:
@@ -176,6 +177,8 @@ def validate(cfg: DictConfig) -> None:
     if cfg.seed < 0:
         raise ConfigError(f"seed must be non-negative, got {cfg.seed}")
     columns = require_choices(columns_of(cfg), COLUMNS, "columns (or env.appearance)")
+    if "real" in columns and cfg.real_proxy.env.appearance == "sim":
+        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
     envs = []
     for path in checkpoints_of(cfg):
         try:

@@ -1,10 +1,25 @@
-"""The evaluate command line: env overrides over the checkpoint's env, the table, refused overrides."""
+"""The evaluate command line: Sim. and Real (proxy) columns, determinism, env overrides, refused configs."""
 
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from hydra.core.hydra_config import HydraConfig
+
+from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.evaluate import columns_of, evaluate_checkpoint, validate
+from abn_torchrl.train_segnet import run as train_segnet_run
+
+TINY_SEGNET = ["env.layout=[living_room]", "env.image_size=16", "env.planner_min_iterations=200",
+               "segnet.channels=[4,8]", "segnet.train_images=12", "segnet.val_images=4", "segnet.epochs=1",
+               "segnet.grid_images=1"]  # fmt: skip
+REAL_PROXY = {"appearance": "real", "jitter_m": 0.1, "jitter_deg": 5.0}
 
 
 def evaluate(*args: str) -> subprocess.CompletedProcess:
@@ -12,31 +27,78 @@ def evaluate(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run(command, capture_output=True, text=True, timeout=300)
 
 
-def test_real_appearance_override_and_table(tiny_dqn_run, tmp_path):
+@pytest.fixture(scope="module")
+def tiny_segnet(tmp_path_factory):
+    """A real, tiny SegNet checkpoint for the tiny agent's 16 px images."""
+    torch.set_num_threads(1)
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="train_segnet", overrides=TINY_SEGNET)
+    run_dir = tmp_path_factory.mktemp("tiny_segnet")
+    train_segnet_run(cfg, run_dir)
+    return run_dir / "checkpoints" / "segnet.pt"
+
+
+def test_sim_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_path):
     result = evaluate(
         f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}",
         "trials=2",
-        "env.appearance=real",
+        "real_trials_in_table=1",
+        f"real_proxy.segnet={tiny_segnet}",
         f"hydra.run.dir={tmp_path}",
     )
     assert result.returncode == 0, result.stderr[-2000:]
-    navigation = json.loads((tmp_path / "navigation.json").read_text())
-    assert navigation["appearance"] == "real" and navigation["trials"] == 2 and navigation["input"] == "semantic"
+    sim, real = json.loads((tmp_path / "navigation.json").read_text())
+    assert (sim["column"], sim["appearance"], real["column"], real["appearance"]) == ("sim", "sim", "real", "real")
+    assert real["segnet"] == str(tiny_segnet) and sim["segnet"] is None
+    assert [t["seed"] for t in sim["trials_detail"]] == [t["seed"] for t in real["trials_detail"]] == [2000000, 2000001]
     table = (tmp_path / "navigation.md").read_text()
-    assert "Real proxy" in table and "| Semantic Segmentation |" in table
-    assert list((tmp_path / "trajectories").glob("*_real_living_room_seed2000000_*.png"))
+    table_one, every_trial = table.split("Every trial")
+    assert "# of success trials Sim. | # of success trials Real" in table_one
+    row = next(line for line in table_one.splitlines() if line.startswith("| Semantic Segmentation |"))
+    assert row.split(" | ")[2].endswith("/2") and row.split(" | ")[3].endswith("/1")  # sim 2 trials, real the first 1
+    assert "SPL Sim. | SPL Real" in every_trial
+    assert list((tmp_path / "trajectories").glob("tiny_dqn*_real_living_room_seed2000000_*.png"))
+    assert list((tmp_path / "trajectories").glob("tiny_dqn*_sim_living_room_seed2000000_*.png"))
 
 
-def test_overriding_what_the_network_reads_is_refused(tiny_dqn_run, tmp_path):
-    result = evaluate(
-        f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}",
-        "trials=1",
-        "env.input=depth",
-        f"hydra.run.dir={tmp_path}",
-    )
-    assert result.returncode != 0
-    assert "env.input is fixed by the checkpoint" in result.stderr
-    assert "Traceback" not in result.stderr
+def test_real_proxy_trials_are_deterministic(tiny_dqn_run, tiny_segnet, tmp_path):
+    checkpoint = str(tiny_dqn_run / "checkpoints" / "dqn.pt")
+    real_proxy = {"env": REAL_PROXY, "segnet": str(tiny_segnet)}
+    first, second = (evaluate_checkpoint(checkpoint, 2, 2000000, 0, tmp_path / name, real_proxy=real_proxy)
+                     for name in ("a", "b"))  # fmt: skip
+    assert first["trials_detail"] == second["trials_detail"]
+    assert first["column"] == "real" and first["input"] == "semantic"
+
+
+def configured(*overrides: str):
+    """The evaluate config the command line ``overrides`` would give, with Hydra's runtime set as in the app."""
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="evaluate", overrides=list(overrides), return_hydra_config=True)
+    HydraConfig.instance().set_config(cfg)
+    return cfg
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("env.input=depth", "env.input is fixed by the checkpoint"),
+        ("env.appearance=cartoon", "columns (or env.appearance)"),
+        ("columns=[sim,lab]", "columns (or env.appearance)"),
+        ("real_proxy.segnet=checkpoints/segnet.pt", "trained on 64 px images"),
+        ("real_proxy.segnet=nothing.pt", "real_proxy.segnet: checkpoint nothing.pt does not exist"),
+        ("real_proxy.env.appearance=sim", "real_proxy.env.appearance must be a held-out appearance"),
+        ("real_trials_in_table=0", "real_trials_in_table must be a positive integer"),
+    ],
+)
+def test_bad_values_are_refused_before_any_trial(tiny_dqn_run, override, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        validate(configured(f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}", override))
+
+
+@pytest.mark.parametrize(("overrides", "columns"), [([], ["sim", "real"]), (["env.appearance=real"], ["real"]),
+                                                    (["columns=[sim]"], ["sim"])])  # fmt: skip
+def test_env_appearance_on_the_command_line_picks_one_column(overrides, columns):
+    assert columns_of(configured("checkpoint=checkpoints/dqn_semantic.pt", *overrides)) == columns
 
 
 def test_a_missing_checkpoint_is_one_clear_error(tmp_path):
