@@ -1,0 +1,49 @@
+"""The real-proxy demo (paper Fig. 7): the GIF figure and the app's config checks."""
+
+from __future__ import annotations
+
+import imageio.v2 as imageio
+import numpy as np
+import pytest
+from hydra import compose, initialize_config_dir
+
+from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.explain.real_demo import save_real_rollout_gif
+from abn_torchrl.real_demo import validate
+from abn_torchrl.scene import load_layout
+
+
+def test_the_gif_has_one_frame_per_step(tmp_path):
+    steps, size = 3, 16
+    rng = np.random.default_rng(0)
+    onehot = np.eye(3)[rng.integers(3, size=(steps, size, size))].transpose(0, 3, 1, 2)
+    poses = np.array([[1.0 + 0.25 * t, 1.0, 0.0] for t in range(steps + 1)])
+    episode = {"start": (1.0, 1.0, 0.0), "goal": (2.0, 1.0), "path": poses[:, :2], "subgoals": poses[1:, :2]}
+    path = save_real_rollout_gif(tmp_path / "demo.gif", load_layout("empty_room"), poses,
+                                 rng.integers(0, 256, (steps, size, size, 3), dtype=np.uint8), onehot,
+                                 rng.random((steps, size, size)), np.array([0, 1, 2]), episode)  # fmt: skip
+    frames = imageio.mimread(path)
+    assert len(frames) == steps and frames[0].shape[1] > 3 * frames[0].shape[0]  # four panels side by side
+
+
+def compose_demo(*overrides: str):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name="real_demo", overrides=list(overrides))
+
+
+def test_the_committed_agents_pass_the_checks():
+    validate(compose_demo())
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("dqn_checkpoint=checkpoints/dqn_rgb.pt", "needs a semantic agent"),
+        ("real_proxy.segnet=checkpoints/dqn_semantic.pt", "real_proxy.segnet"),
+        ("layouts=[attic]", "layouts"),
+        ("max_steps=0", "max_steps"),
+    ],
+)
+def test_bad_values_are_refused_naming_the_key(override, message):
+    with pytest.raises(ConfigError, match=message):
+        validate(compose_demo(override))
