@@ -10,6 +10,7 @@ Real columns, one row per checkpoint, plus the all-trials statistics) and top-do
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -115,6 +116,13 @@ def evaluate_checkpoint(
     }  # fmt: skip
 
 
+def success_interval(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
+    """Wilson score interval (95 % by default) of a success rate: honest at 0 or N successes of few trials."""
+    p, n = successes / trials, trials
+    centre, half = p + z**2 / (2 * n), z * math.sqrt(p * (1 - p) / n + z**2 / (4 * n**2))
+    return max(0.0, (centre - half) / (1 + z**2 / n)), min(1.0, (centre + half) / (1 + z**2 / n))
+
+
 def _cells(result: dict | None, first: int | None) -> dict | None:
     """The summary of ``result``'s trials, or of its first ``first`` trials."""
     if result is None:
@@ -125,8 +133,8 @@ def _cells(result: dict | None, first: int | None) -> dict | None:
 def navigation_table(results: list[dict], real_trials: int | None = None, extra: bool = False) -> str:
     """Markdown shaped like the paper's Table I: per agent, successes, average final distance to
     the goal and collisions, each with a Sim. and a Real (proxy) column. ``real_trials`` counts only
-    the first that many real-proxy trials (the paper ran 10 real trials); ``extra`` adds SPL and
-    mean episode length."""
+    the first that many real-proxy trials (the paper ran 10 real trials); ``extra`` adds the success
+    rate's Wilson 95 % interval, SPL and mean episode length."""
     agents: dict[str, dict] = {}
     for r in results:
         agents.setdefault(r["checkpoint"], {})[r.get("column", "sim")] = r
@@ -134,7 +142,11 @@ def navigation_table(results: list[dict], real_trials: int | None = None, extra:
                ("Avg. dist. to goal [m]", lambda s: f"{s['mean_final_distance_m']:.2f}"),
                ("# of collisions", lambda s: str(s["collisions"]))]  # fmt: skip
     if extra:
-        metrics += [("SPL", lambda s: f"{s['spl']:.2f}"), ("mean steps", lambda s: f"{s['mean_episode_length']:.0f}")]
+        metrics += [
+            ("success 95 % CI", lambda s: "{:.2f}-{:.2f}".format(*success_interval(s["successes"], s["trials"]))),
+            ("SPL", lambda s: f"{s['spl']:.2f}"),
+            ("mean steps", lambda s: f"{s['mean_episode_length']:.0f}"),
+        ]
     lines = [
         "| Input | agent | " + " | ".join(f"{name} Sim. | {name} Real" for name, _ in metrics) + " |",
         "|---|---|" + "---:|" * (2 * len(metrics)),
