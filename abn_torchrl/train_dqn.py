@@ -90,7 +90,8 @@ def validate_ray(t: DictConfig) -> None:
     """``train.ray``: every collector actor must fit on a Ray started here, or it would wait forever."""
     if importlib.util.find_spec("ray") is None:
         raise ConfigError("train.collector=ray needs the ray package: pip install ray")
-    if isinstance(t.ray.cpus_per_worker, bool) or not t.ray.cpus_per_worker > 0:
+    per_worker = t.ray.cpus_per_worker
+    if isinstance(per_worker, bool) or not isinstance(per_worker, int | float) or per_worker <= 0:
         raise ConfigError(f"train.ray.cpus_per_worker must be positive, got {t.ray.cpus_per_worker!r}")
     if t.ray.address is None:
         cpus = require_positive_int(t.ray.num_cpus if t.ray.num_cpus is not None else os.cpu_count(),
