@@ -10,7 +10,8 @@ from omegaconf import DictConfig, OmegaConf
 from torchrl.envs import Compose, TransformedEnv
 
 from abn_torchrl.config import ConfigError
-from abn_torchrl.envs.home_nav import HomeNavConfig, HomeNavEnv
+from abn_torchrl.envs.core import HomeNavConfig
+from abn_torchrl.envs.home_nav import HomeNavEnv
 from abn_torchrl.transforms import INPUT_TYPES, SegmentationToImage, SelectInput, SubgoalEncoding
 
 TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors")

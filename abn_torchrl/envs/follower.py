@@ -7,8 +7,8 @@ import math
 import torch
 from tensordict import TensorDictBase
 
+from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT
 from abn_torchrl.envs.evaluation import base_env, rollout_episode
-from abn_torchrl.envs.home_nav import FORWARD, TURN_LEFT, TURN_RIGHT
 
 
 class SubgoalFollower:

@@ -113,10 +113,10 @@ def test_sub_goal_reward_progress_reward_and_success(tmp_path):
     assert len(subgoals) == 3  # 2.6 m split into pieces of at most 1 m
     rewards, reached = [], []
     while not td["done"].item():
-        before = env._subgoal_index
+        before = env.core.subgoal_index
         td = act(env, td, 0)
         rewards.append(td["reward"].item())
-        reached.append(env._subgoal_index > before or td["success"].item())
+        reached.append(env.core.subgoal_index > before or td["success"].item())
     assert td["success"].item() and td["terminated"].item() and not td["collision"].item()
     assert td["goal_distance"].item() < 0.5
     plain = [r for r, hit in zip(rewards, reached, strict=False) if not hit]

@@ -1,0 +1,261 @@
+"""HomeNavCore: the simulator behind both env interfaces (TorchRL and Gymnasium), and its options."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
+from abn_torchrl.planning import PlannerConfig
+from abn_torchrl.scene.appearance import get_appearance
+from abn_torchrl.scene.layout import Layout, load_layout
+from abn_torchrl.scene.renderer import SENSORS, CameraConfig, HomeRenderer
+
+FORWARD, TURN_LEFT, TURN_RIGHT = 0, 1, 2
+ACTION_NAMES = ("forward", "turn_left", "turn_right")
+
+
+@dataclass(frozen=True)
+class Rewards:
+    """Reward terms. ``r_dist = dist_scale * (d_before - d_after)`` on forward steps, where d is the
+    Euclidean distance to the current sub-goal; ``step`` is added on every step."""
+
+    goal: float = 30.0
+    crash: float = -5.0
+    dist_scale: float = 4.0
+    step: float = 0.0
+
+
+@dataclass(frozen=True)
+class HomeNavConfig:
+    """Every option of the env; see ``docs/env.md`` for the reasoning behind the defaults."""
+
+    layout: tuple[str, ...] = ("living_room",)
+    sensors: tuple[str, ...] = ("semantic",)
+    image_size: int = 64
+    appearance: str = "sim"
+    max_steps: int = 500
+    robot_radius: float = 0.22
+    robot_height: float = 1.0
+    forward_step: float = 0.25
+    turn_deg: float = 22.5
+    camera_height: float = 0.9
+    camera_pitch_deg: float = 25.0
+    camera_fov_deg: float = 60.0
+    subgoal_radius: float = 0.2
+    goal_radius: float = 0.5
+    planning_margin: float = 0.18
+    min_goal_distance: float = 2.5
+    subgoal_spacing: float = 1.0
+    planner_iterations: int = 5000
+    planner_min_iterations: int = 400
+    planner_time_limit: float = 2.0
+    rewards: Rewards = field(default_factory=Rewards)
+    jitter_m: float = 0.0
+    jitter_deg: float = 0.0
+    swap_prob: float = 0.0
+
+    def __post_init__(self) -> None:
+        layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
+        object.__setattr__(self, "layout", layouts)
+        object.__setattr__(self, "sensors", (self.sensors,) if isinstance(self.sensors, str) else tuple(self.sensors))
+        if isinstance(self.rewards, dict):
+            object.__setattr__(self, "rewards", Rewards(**self.rewards))
+        if not layouts:
+            raise ValueError("layout: give at least one layout name")
+        unknown = [s for s in self.sensors if s not in SENSORS]
+        if unknown or not self.sensors:
+            raise ValueError(f"sensors: unknown or empty {list(self.sensors)}; choose from {list(SENSORS)}")
+        if not isinstance(self.image_size, int) or self.image_size <= 0:
+            raise ValueError(f"image_size must be a positive integer, got {self.image_size!r}")
+        get_appearance(self.appearance)
+        positive = (
+            "max_steps robot_radius robot_height forward_step turn_deg subgoal_radius goal_radius "
+            "subgoal_spacing planner_iterations planner_min_iterations planner_time_limit camera_height"
+        )
+        for name in positive.split():
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
+        for name in ("planning_margin", "min_goal_distance", "jitter_m", "jitter_deg"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"{name} must be non-negative, got {getattr(self, name)!r}")
+        if not 0 <= self.swap_prob <= 1:
+            raise ValueError(f"swap_prob must be in [0, 1], got {self.swap_prob}")
+
+    @classmethod
+    def from_options(cls, owner: str, **options) -> HomeNavConfig:
+        """The config from keyword options; an unknown option is a ``TypeError`` naming ``owner``, worded
+        as Python's own (wrappers such as torchrl's ``GymEnv`` retry without a kwarg named in it)."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(options) - known)
+        if unknown:
+            raise TypeError(
+                f"{owner}() got an unexpected keyword argument {unknown[0]!r} "
+                f"(unknown options {unknown}; known options: {sorted(known)})"
+            )
+        return cls(**options)
+
+    @property
+    def camera(self) -> CameraConfig:
+        return CameraConfig(
+            image_size=self.image_size,
+            height=self.camera_height,
+            pitch_deg=self.camera_pitch_deg,
+            fov_deg=self.camera_fov_deg,
+        )
+
+    @property
+    def planner(self) -> PlannerConfig:
+        return PlannerConfig(
+            iterations=self.planner_iterations,
+            min_iterations=min(self.planner_min_iterations, self.planner_iterations),
+            check_resolution_m=0.03,
+            time_limit_s=self.planner_time_limit,
+            subgoal_spacing_m=self.subgoal_spacing,
+        )
+
+
+def _wrap_angle(angle: float) -> float:
+    """Wrap to (-pi, pi]."""
+    wrapped = math.remainder(angle, 2 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+class HomeNavCore:
+    """The navigation task itself: episodes, robot kinematics, collisions, rewards, sub-goals and
+    the rendered observation, as numpy arrays. ``HomeNavEnv`` and ``HomeNavGymEnv`` adapt it.
+
+    :meth:`reset` and :meth:`step` return fresh arrays keyed like the TorchRL env's output: the
+    requested sensors, ``subgoal`` (2,), ``pose`` (3,), ``goal_distance`` (1,) and ``reward`` (1,)
+    float32, and ``collision``, ``success``, ``terminated``, ``truncated``, ``done`` bool (1,).
+
+    Args:
+        config: the options.
+        seed: seed of the episode stream (:meth:`seed` reseeds it).
+    """
+
+    def __init__(self, config: HomeNavConfig, seed: int | None = None) -> None:
+        self.config = cfg = config
+        self.layouts: list[Layout] = [load_layout(name) for name in cfg.layout]
+        self._check_fixed_endpoints()
+        self._worlds = {id(layout): World(layout, cfg.robot_height) for layout in self.layouts}
+        self.sampler = EpisodeSampler(cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner)
+        self.renderer = HomeRenderer(cfg.camera, get_appearance(cfg.appearance))
+        self.episode: Episode | None = None
+        self._world = self._worlds[id(self.layouts[0])]
+        self._pose = np.zeros(3)
+        self.subgoal_index = 0
+        self._steps = 0
+        self.seed(seed)
+
+    def _check_fixed_endpoints(self) -> None:
+        """A layout's fixed start or goal must leave room for the robot and the planning margin."""
+        needed = self.config.robot_radius + self.config.planning_margin
+        for layout in self.layouts:
+            footprints = layout.footprints(self.config.robot_height)
+            for key in ("start", "goal"):
+                point = getattr(layout, key)
+                if point is None:
+                    continue
+                clearance = float(footprints.clearance(np.asarray(point[:2]))[0])
+                if clearance < needed:
+                    raise ValueError(
+                        f"layout {layout.name!r} ({layout.source}): {key} {tuple(point[:2])} is {clearance:.2f} m from "
+                        f"an obstacle; the robot needs {needed:.2f} m (robot_radius + planning_margin)"
+                    )
+
+    def seed(self, seed: int | None) -> None:
+        """Restart the episode stream: the resets after ``seed(s)`` are the same for the same ``s``."""
+        self._rng = np.random.default_rng(seed)
+        self._noise_rng = np.random.default_rng(self._rng.integers(2**63))
+
+    def is_free(self, x: float, y: float) -> bool:
+        """Whether the robot footprint centred at (x, y) touches no furniture or wall."""
+        return bool(self._world.clearance(np.array([x, y]))[0] >= self.config.robot_radius)
+
+    def _new_world(self) -> World:
+        cfg = self.config
+        layout = self.layouts[int(self._rng.integers(len(self.layouts)))]
+        if cfg.jitter_m or cfg.jitter_deg or cfg.swap_prob:
+            layout = layout.randomized(self._rng, cfg.jitter_m, math.radians(cfg.jitter_deg), cfg.swap_prob)
+            return World(layout, cfg.robot_height)
+        return self._worlds[id(layout)]
+
+    def reset(self) -> dict[str, np.ndarray]:
+        """Draw the next episode from the stream and return its first observation."""
+        world = self._new_world()
+        self.episode = self.sampler.sample(world, self._rng)
+        self._world = world
+        self.renderer.load(world.layout)
+        self._pose = np.array(self.episode.start, dtype=np.float64)
+        self.subgoal_index = 0
+        self._steps = 0
+        return self._output(collision=False, success=False)
+
+    def step(self, action: int) -> dict[str, np.ndarray]:
+        """Apply ``action`` (0 forward, 1 turn left, 2 turn right) and return the step's output."""
+        if self.episode is None:
+            raise RuntimeError("call reset() before step()")
+        if action not in (FORWARD, TURN_LEFT, TURN_RIGHT):
+            raise ValueError(f"action must be 0 (forward), 1 (turn left) or 2 (turn right), got {action}")
+        cfg = self.config
+        reward, collision = cfg.rewards.step, False
+        if action == FORWARD:
+            x, y, yaw = self._pose
+            before = self._subgoal_distance()
+            target = np.array([x + cfg.forward_step * math.cos(yaw), y + cfg.forward_step * math.sin(yaw)])
+            n_checks = max(2, math.ceil(cfg.forward_step / 0.05) + 1)
+            swept = np.linspace(self._pose[:2], target, n_checks)
+            if (self._world.clearance(swept) < cfg.robot_radius).any():
+                collision = True
+                reward += cfg.rewards.crash
+            else:
+                self._pose[:2] = target
+                reward += cfg.rewards.dist_scale * (before - self._subgoal_distance())
+        else:
+            turn = math.radians(cfg.turn_deg) * (1 if action == TURN_LEFT else -1)
+            self._pose[2] = _wrap_angle(self._pose[2] + turn)
+        success = False
+        if not collision:
+            success = math.dist(self._pose[:2], self.episode.goal) < cfg.goal_radius
+            last = len(self.episode.subgoals) - 1
+            while self.subgoal_index < last and self._subgoal_distance() < cfg.subgoal_radius:
+                self.subgoal_index += 1
+                reward += cfg.rewards.goal
+            if success:
+                self.subgoal_index = last
+                reward += cfg.rewards.goal
+        self._steps += 1
+        terminated = collision or success
+        truncated = not terminated and self._steps >= cfg.max_steps
+        return self._output(collision, success, reward, terminated, truncated)
+
+    def _subgoal_distance(self) -> float:
+        return math.dist(self._pose[:2], self.episode.subgoals[self.subgoal_index])
+
+    def subgoal(self) -> tuple[float, float]:
+        """The current sub-goal as (angle relative to the heading, positive left; distance)."""
+        sx, sy = self.episode.subgoals[self.subgoal_index]
+        x, y, yaw = self._pose
+        return _wrap_angle(math.atan2(sy - y, sx - x) - yaw), math.hypot(sx - x, sy - y)
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        return tuple(float(v) for v in self._pose)
+
+    def _output(
+        self, collision: bool, success: bool, reward: float = 0.0, terminated: bool = False, truncated: bool = False
+    ) -> dict[str, np.ndarray]:
+        """The rendered sensors plus the scalars, which are views of two small arrays (one float32,
+        one bool) to keep steps cheap."""
+        out = self.renderer.render(tuple(self._pose), self.config.sensors, self._noise_rng)
+        goal_distance = math.dist(self._pose[:2], self.episode.goal)
+        values = np.array([*self.subgoal(), *self._pose, goal_distance, reward], dtype=np.float32)
+        flags = np.array([collision, success, terminated, truncated, terminated or truncated])
+        out.update(subgoal=values[0:2], pose=values[2:5], goal_distance=values[5:6], reward=values[6:7])
+        out.update(collision=flags[0:1], success=flags[1:2], terminated=flags[2:3], truncated=flags[3:4])
+        out["done"] = flags[4:5]
+        return out
