@@ -3,11 +3,13 @@
 1. ``tour``: on each layout, plan an RRT* path, drive the scripted sub-goal follower along it and
    write the top-down map (path, sub-goals, trajectory) and a strip of ego views (sim and real).
 2. ``dqn``: train a DQN for ``env.input`` (or take ``dqn_checkpoint``) into ``dqn/``.
-3. ``navigation``: evaluate it on held-out episodes: ``navigation.json``, ``navigation.md`` (the
-   paper's Table I, sim column) and trajectory plots.
+3. ``navigation``: evaluate it on held-out episodes in simulation (trajectory plots).
 4. ``attention``: distil an attention branch on the frozen DQN into ``attention/`` (branch
    checkpoint, ``distill.json``, ``maps/``: per-action averages, sub-goal sweep, rollout GIFs).
-5. ``explain``: explanation quality into ``explain/``: deletion / insertion of every saliency
+5. ``real proxy``: a quick SegNet (or ``real_proxy.segnet``), the agent in the held-out real look:
+   ``navigation.json``, ``navigation.md`` (the paper's Table I, Sim. and Real columns) and, for a
+   semantic agent, the Fig. 7 GIFs RGB -> SegNet -> DQN with attention in ``real_demo/``.
+6. ``explain``: explanation quality into ``explain/``: deletion / insertion of every saliency
    method with intervals, the sanity check (``explain.json``, ``auc.md``, curves, map grids).
 """
 
@@ -34,10 +36,14 @@ from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.evaluate import evaluate_checkpoint, write_navigation
 from abn_torchrl.faithfulness import explain
 from abn_torchrl.faithfulness import validate_settings as validate_explain_settings
+from abn_torchrl.real_demo import real_demo
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
 from abn_torchrl.train_dqn import train
 from abn_torchrl.train_dqn import validate as validate_training
+from abn_torchrl.train_segnet import load_segnet
+from abn_torchrl.train_segnet import run as train_segnet
+from abn_torchrl.train_segnet import validate as validate_segnet
 
 
 def validate(cfg: DictConfig) -> None:
@@ -56,8 +62,39 @@ def validate(cfg: DictConfig) -> None:
         except CheckpointError as err:
             raise ConfigError(f"dqn_checkpoint: {err}") from None
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
+    require_positive_int(cfg.evaluate.real_trials_in_table, "evaluate.real_trials_in_table")
+    if cfg.real_proxy.segnet is None:
+        validate_segnet(segnet_config(cfg))
+    else:
+        try:
+            load_segnet(cfg.real_proxy.segnet)
+        except CheckpointError as err:
+            raise ConfigError(f"real_proxy.segnet: {err}") from None
     validate_distill(cfg)
     validate_explain_settings(cfg)
+
+
+def segnet_config(cfg: DictConfig) -> DictConfig:
+    """The ``train_segnet`` config of the pipeline's SegNet stage."""
+    return OmegaConf.create({"env": cfg.env, "real_proxy": cfg.real_proxy, "segnet": cfg.segnet, "seed": cfg.seed,
+                             "torch_threads": cfg.train.torch_threads})  # fmt: skip
+
+
+def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, run_dir: Path) -> None:
+    """Train a quick SegNet unless ``real_proxy.segnet`` names one, evaluate the agent in the real
+    proxy, write Table I with both columns and, for a semantic agent, the Fig. 7 demo GIFs."""
+    proxy = OmegaConf.to_container(cfg.real_proxy, resolve=True)
+    if proxy["segnet"] is None:
+        proxy["segnet"] = train_segnet(segnet_config(cfg), run_dir / "segnet")["checkpoint"]
+    e = cfg.evaluate
+    real = evaluate_checkpoint(checkpoint, e.trials, e.seed, e.trajectory_plots_per_layout, run_dir, real_proxy=proxy)
+    print(write_navigation([sim, real], run_dir, e.trials, e.seed, real_trials=e.real_trials_in_table))
+    if real["input"] == "semantic":
+        demo_cfg = OmegaConf.create({"dqn_checkpoint": checkpoint, "attention_checkpoint": branch, "fps": 4,
+                                     "layouts": list(cfg.tour.layouts), "seed": e.seed, "real_proxy": proxy,
+                                     "max_steps": cfg.maps.gif_max_steps, "map_variant": cfg.distill.map_variant,
+                                     "torch_threads": cfg.train.torch_threads})  # fmt: skip
+        real_demo(demo_cfg, run_dir / "real_demo")
 
 
 def tour(cfg: DictConfig, run_dir: Path) -> dict:
@@ -116,12 +153,12 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
     checkpoint = cfg.dqn_checkpoint or train(cfg, run_dir / "dqn")["checkpoint"]
     e = cfg.evaluate
     result = evaluate_checkpoint(str(checkpoint), e.trials, e.seed, e.trajectory_plots_per_layout, run_dir)
-    print(write_navigation([result], run_dir, e.trials, e.seed))
     distill_cfg = OmegaConf.create({"dqn_checkpoint": str(checkpoint), "seed": cfg.distill_seed, "distill": cfg.distill,
                                     "maps": cfg.maps, "torch_threads": cfg.train.torch_threads})  # fmt: skip
     branch = distill(distill_cfg, run_dir / "attention")
     print(f"attention branch: validation agreement with the DQN {branch['validation']['agreement']:.3f}")
     branch_checkpoint = run_dir / "attention" / "checkpoints" / "attention_branch.pt"
+    real_proxy_stage(cfg, str(checkpoint), str(branch_checkpoint), result, run_dir)
     explain_cfg = OmegaConf.create({"explain": cfg.explain, "distill": cfg.distill, "seed": cfg.explain_seed,
                                     "runs": {"pipeline": {"dqn": str(checkpoint), "branch": str(branch_checkpoint)}},
                                     "torch_threads": cfg.train.torch_threads})  # fmt: skip

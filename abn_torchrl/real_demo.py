@@ -19,7 +19,7 @@ from abn_torchrl.config import ConfigError, require_choices, require_positive_in
 from abn_torchrl.distill import load_branch
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
-from abn_torchrl.explain.real_demo import save_real_rollout_gif
+from abn_torchrl.explain.figures import save_rollout_gif
 from abn_torchrl.modules import MAP_VARIANTS, make_explained_policy
 from abn_torchrl.scene import available_layouts
 from abn_torchrl.train_dqn import load_dqn_network
@@ -61,11 +61,10 @@ def real_demo(cfg: DictConfig, run_dir: Path) -> dict:
         with torch.no_grad():
             rollout = rollout_episode(env, policy, cfg.seed + i)
         episode = base_env(env).episode
-        save_real_rollout_gif(run_dir / f"real_demo_{name}.gif", episode.world.layout, trajectory_poses(rollout),
-                              rollout["rgb"].numpy(), rollout["image"].numpy(), rollout["attention_map"].numpy(),
-                              rollout["action"].numpy(), {"start": episode.start, "goal": episode.goal,
-                                                          "path": episode.path, "subgoals": episode.subgoals},
-                              fps=cfg.fps)  # fmt: skip
+        shown = {"start": episode.start, "goal": episode.goal, "path": episode.path, "subgoals": episode.subgoals}
+        save_rollout_gif(run_dir / f"real_demo_{name}.gif", episode.world.layout, trajectory_poses(rollout),
+                         rollout["image"].numpy(), rollout["attention_map"].numpy(), rollout["action"].numpy(),
+                         "semantic", shown, fps=cfg.fps, camera=rollout["rgb"].numpy())  # fmt: skip
         record = trial_record(env, rollout, cfg.seed + i)
         outcomes[name] = {key: value for key, value in record.items() if key != "trajectory"}
         env.close()

@@ -7,7 +7,7 @@ defaults:
   - _self_
   - preset: null
 
-seed: 4000000                # held-out episodes: disjoint from training, evaluation and distillation seeds
+seed: 5000000                # held-out episodes: disjoint from training, evaluation, distillation and SegNet seeds
 torch_threads: 1
 
 hydra:

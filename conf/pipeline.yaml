@@ -6,6 +6,8 @@ defaults:
   - distill: default
   - maps: default
   - explain: default
+  - real_proxy: default      # the held-out real look (conf/real_proxy)
+  - segnet: quick            # the SegNet trained when real_proxy.segnet is null
   - _self_
   - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
 
@@ -14,11 +16,14 @@ eval_seed: 1000000           # the training run's periodic evaluation episodes
 resume: null
 dqn_checkpoint: null         # evaluate this checkpoint (e.g. checkpoints/dqn_semantic.pt) instead of training
 distill_seed: 3000000        # attention-branch dataset episodes
-explain_seed: 4000000        # held-out episodes of the explanation-quality stage
+explain_seed: 5000000        # held-out episodes of the explanation-quality stage (SegNet views use 4000000+)
 evaluate:
-  trials: 50
+  trials: 50                 # per column (sim and real proxy)
+  real_trials_in_table: 10   # Table I's Real column: the first 10 real-proxy trials (the paper's 10 real runs)
   seed: 2000000              # held-out navigation trials
   trajectory_plots_per_layout: 2
+real_proxy:
+  segnet: null               # train a quick SegNet in the run; checkpoints/segnet.pt uses the committed one
 tour:
   layouts: [living_room, living_dining, bedroom_corridor]
   seeds: [0, 1]              # one follower episode per layout and seed

@@ -8,7 +8,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.explain.real_demo import save_real_rollout_gif
+from abn_torchrl.explain.figures import save_rollout_gif
 from abn_torchrl.real_demo import validate
 from abn_torchrl.scene import load_layout
 
@@ -19,11 +19,15 @@ def test_the_gif_has_one_frame_per_step(tmp_path):
     onehot = np.eye(3)[rng.integers(3, size=(steps, size, size))].transpose(0, 3, 1, 2)
     poses = np.array([[1.0 + 0.25 * t, 1.0, 0.0] for t in range(steps + 1)])
     episode = {"start": (1.0, 1.0, 0.0), "goal": (2.0, 1.0), "path": poses[:, :2], "subgoals": poses[1:, :2]}
-    path = save_real_rollout_gif(tmp_path / "demo.gif", load_layout("empty_room"), poses,
-                                 rng.integers(0, 256, (steps, size, size, 3), dtype=np.uint8), onehot,
-                                 rng.random((steps, size, size)), np.array([0, 1, 2]), episode)  # fmt: skip
+    camera = rng.integers(0, 256, (steps, size, size, 3), dtype=np.uint8)
+    maps, actions = rng.random((steps, size, size)), np.array([0, 1, 2])
+    path = save_rollout_gif(tmp_path / "demo.gif", load_layout("empty_room"), poses, onehot, maps, actions,
+                            "semantic", episode, camera=camera)  # fmt: skip
     frames = imageio.mimread(path)
     assert len(frames) == steps and frames[0].shape[1] > 3 * frames[0].shape[0]  # four panels side by side
+    without_camera = imageio.mimread(save_rollout_gif(tmp_path / "sim.gif", load_layout("empty_room"), poses, onehot,
+                                                      maps, actions, "semantic", episode))  # fmt: skip
+    assert len(without_camera) == steps and without_camera[0].shape[1] < frames[0].shape[1]
 
 
 def compose_demo(*overrides: str):

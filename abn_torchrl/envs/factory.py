@@ -6,13 +6,14 @@ import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
+import torch
 from omegaconf import DictConfig, OmegaConf
 from torchrl.envs import Compose, TransformedEnv
 
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs.core import HomeNavConfig
 from abn_torchrl.envs.home_nav import HomeNavEnv
-from abn_torchrl.transforms import INPUT_TYPES, SegmentationToImage, SelectInput, SubgoalEncoding
+from abn_torchrl.transforms import INPUT_TYPES, SegmentationToImage, SegNetSegmentation, SelectInput, SubgoalEncoding
 
 TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors")
 
@@ -41,16 +42,24 @@ def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig
     return config, transform
 
 
-def make_env(cfg: Mapping[str, Any] | DictConfig, seed: int | None = None) -> TransformedEnv:
+def make_env(
+    cfg: Mapping[str, Any] | DictConfig, seed: int | None = None, segnet: torch.nn.Module | None = None
+) -> TransformedEnv:
     """The env for the configured input type, with its segmentation, sub-goal and input transforms.
 
     The result has ``"image"`` (float32, C x H x W) and ``"subgoal_features"`` for the network.
+    Given a ``segnet``, the env renders RGB wherever ``semantic`` would be rendered and the SegNet
+    makes ``semantic`` from it (:class:`~abn_torchrl.transforms.SegNetSegmentation`), so the
+    simulator's labels never reach the agent; keys, dtypes and specs stay the same.
     """
     config, transform = split_env_config(cfg)
-    env = HomeNavEnv(seed=seed, **{f.name: getattr(config, f.name) for f in dataclasses.fields(config)})
+    options = {f.name: getattr(config, f.name) for f in dataclasses.fields(config)}
     steps = []
     if "semantic" in config.sensors:
+        if segnet is not None:
+            options["sensors"] = tuple(dict.fromkeys("rgb" if name == "semantic" else name for name in config.sensors))
+            steps.append(SegNetSegmentation(segnet))
         steps.append(SegmentationToImage(transform.get("semantic_encoding", "onehot")))
     steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0)))
     steps.append(SelectInput(transform["input"], max_depth=transform.get("max_depth", 5.0)))
-    return TransformedEnv(env, Compose(*steps))
+    return TransformedEnv(HomeNavEnv(seed=seed, **options), Compose(*steps))

@@ -122,20 +122,28 @@ def save_rollout_gif(
     input_type: str,
     episode: dict,
     fps: int = 4,
+    camera: np.ndarray | None = None,
 ) -> Path:
-    """Frame by frame (paper Fig. 7): top-down trajectory so far, the input image, the attention overlay."""
+    """Frame by frame (paper Fig. 7): top-down trajectory so far, the input image, the attention overlay
+    (one colour scale for the whole rollout). Given ``camera`` (T, H, W, 3) uint8, it comes before the
+    input, which is then labelled as what the DQN reads (e.g. the SegNet's output in the real proxy)."""
     vmax = float(maps.max())
+    panels = 3 if camera is None else 4
     frames = []
     for t in range(len(images)):
-        fig, axes = plt.subplots(1, 3, figsize=(10, 3.6), dpi=80, gridspec_kw={"width_ratios": [1.3, 1, 1]})
+        fig, axes = plt.subplots(1, panels, figsize=(10 if camera is None else 12.5, 3.6), dpi=80,
+                                 gridspec_kw={"width_ratios": [1.3] + [1] * (panels - 1)})  # fmt: skip
         draw_layout(axes[0], layout, start=episode["start"], goal=episode["goal"], path=episode["path"],
                     subgoals=episode["subgoals"], trajectory=poses[: t + 1, :2])  # fmt: skip
         axes[0].get_legend().remove()
+        if camera is not None:
+            axes[1].imshow(camera[t])
+            axes[1].set_title(f"camera, step {t}", fontsize=9)
         rgb = input_to_rgb(images[t], input_type)
-        axes[1].imshow(rgb)
-        axes[1].set_title(f"input, step {t}", fontsize=9)
-        axes[2].imshow(overlay(rgb, maps[t], vmax))
-        axes[2].set_title(f"attention, action: {ACTION_NAMES[actions[t]]}", fontsize=9)
+        axes[-2].imshow(rgb)
+        axes[-2].set_title(f"input, step {t}" if camera is None else f"{input_type} -> DQN input", fontsize=9)
+        axes[-1].imshow(overlay(rgb, maps[t], vmax))
+        axes[-1].set_title(f"attention, action: {ACTION_NAMES[actions[t]]}", fontsize=9)
         for ax in axes[1:]:
             ax.set_xticks([])
             ax.set_yticks([])
