@@ -31,7 +31,12 @@ class Rewards:
 
 @dataclass(frozen=True)
 class HomeNavConfig:
-    """Every option of the env; see ``docs/env.md`` for the reasoning behind the defaults."""
+    """Every option of the env; see ``docs/env.md`` for the reasoning behind the defaults.
+
+    ``plan_on_nominal_layout``: with a randomised layout (``jitter_m``, ``jitter_deg``, ``swap_prob``),
+    draw start, goal and RRT* path on the layout file's nominal furniture, as a robot planning on its
+    map would, while collisions and rendering use the shifted furniture; the start is also free there.
+    """
 
     layout: tuple[str, ...] = ("living_room",)
     sensors: tuple[str, ...] = ("semantic",)
@@ -57,6 +62,7 @@ class HomeNavConfig:
     jitter_m: float = 0.0
     jitter_deg: float = 0.0
     swap_prob: float = 0.0
+    plan_on_nominal_layout: bool = False
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
@@ -84,6 +90,8 @@ class HomeNavConfig:
                 raise ValueError(f"{name} must be non-negative, got {getattr(self, name)!r}")
         if not 0 <= self.swap_prob <= 1:
             raise ValueError(f"swap_prob must be in [0, 1], got {self.swap_prob}")
+        if not isinstance(self.plan_on_nominal_layout, bool):
+            raise ValueError(f"plan_on_nominal_layout must be true or false, got {self.plan_on_nominal_layout!r}")
 
     @classmethod
     def from_options(cls, owner: str, **options) -> HomeNavConfig:
@@ -176,18 +184,21 @@ class HomeNavCore:
         """Whether the robot footprint centred at (x, y) touches no furniture or wall."""
         return bool(self._world.clearance(np.array([x, y]))[0] >= self.config.robot_radius)
 
-    def _new_world(self) -> World:
+    def _new_worlds(self) -> tuple[World, World]:
+        """The next episode's world and the world its start, goal and path are planned on."""
         cfg = self.config
         layout = self.layouts[int(self._rng.integers(len(self.layouts)))]
-        if cfg.jitter_m or cfg.jitter_deg or cfg.swap_prob:
-            layout = layout.randomized(self._rng, cfg.jitter_m, math.radians(cfg.jitter_deg), cfg.swap_prob)
-            return World(layout, cfg.robot_height)
-        return self._worlds[id(layout)]
+        nominal = self._worlds[id(layout)]
+        if not (cfg.jitter_m or cfg.jitter_deg or cfg.swap_prob):
+            return nominal, nominal
+        shifted = layout.randomized(self._rng, cfg.jitter_m, math.radians(cfg.jitter_deg), cfg.swap_prob)
+        world = World(shifted, cfg.robot_height)
+        return world, nominal if cfg.plan_on_nominal_layout else world
 
     def reset(self) -> dict[str, np.ndarray]:
         """Draw the next episode from the stream and return its first observation."""
-        world = self._new_world()
-        self.episode = self.sampler.sample(world, self._rng)
+        world, plan_world = self._new_worlds()
+        self.episode = self.sampler.sample(world, self._rng, plan_world)
         self._world = world
         self.renderer.load(world.layout)
         self._pose = np.array(self.episode.start, dtype=np.float64)

@@ -42,7 +42,11 @@ class Episode:
 @dataclass(frozen=True)
 class EpisodeSampler:
     """Draws episodes: free start and goal at least ``min_goal_distance`` apart, planned in the map
-    inflated by ``robot_radius + planning_margin``; an unplannable draw is redrawn (``max_tries``)."""
+    inflated by ``robot_radius + planning_margin``; an unplannable draw is redrawn (``max_tries``).
+
+    By default the map is the episode's world. Given ``plan_world`` (the map the robot believes,
+    e.g. the nominal layout of a shifted world), start, goal and path come from that map, and a
+    start that is not free (``robot_radius``) in the episode's world is redrawn too."""
 
     robot_radius: float
     planning_margin: float
@@ -54,14 +58,18 @@ class EpisodeSampler:
     def inflation(self) -> float:
         return self.robot_radius + self.planning_margin
 
-    def sample(self, world: World, rng: np.random.Generator) -> Episode:
-        layout, cmap = world.layout, world.clearance_map
+    def sample(self, world: World, rng: np.random.Generator, plan_world: World | None = None) -> Episode:
+        plan_world = plan_world or world
+        layout, cmap = plan_world.layout, plan_world.clearance_map
         failures = []
         for _ in range(self.max_tries):
-            start = layout.start or (*self._free_point(world, rng), float(rng.uniform(-math.pi, math.pi)))
+            start = layout.start or (*self._free_point(plan_world, rng), float(rng.uniform(-math.pi, math.pi)))
+            if world.clearance(np.array(start[:2]))[0] < self.robot_radius:
+                failures.append(f"start {tuple(start[:2])} is not free in the episode's layout")
+                continue
             goal = layout.goal
             if goal is None:
-                goal = self._free_point(world, rng, away_from=start[:2])
+                goal = self._free_point(plan_world, rng, away_from=start[:2])
             try:
                 path = plan_path(
                     lambda x, y: cmap.clearance_at(x, y) >= self.inflation,
