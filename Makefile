@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed-stamp
 ARGS ?=
 PYTEST_ARGS ?=
 
-.PHONY: run test setup system probe bench lint
+.PHONY: run test setup system probe bench bench-scale lint
 
 run: setup
 	$(PY) -m abn_torchrl.pipeline $(ARGS)
@@ -33,6 +33,9 @@ probe: $(STAMP)
 
 bench: setup
 	$(PY) benchmarks/env_throughput.py
+
+bench-scale: setup
+	$(PY) benchmarks/collector_scale.py
 
 lint: $(STAMP)
 	$(PY) -m ruff check abn_torchrl tests benchmarks

@@ -10,13 +10,15 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig
 
 from abn_torchrl.checkpoint import CheckpointError
+from abn_torchrl.collectors import CollectorError
 from abn_torchrl.config import ConfigError
 
 
 def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Callable[[DictConfig, Path], Any]):
     """``validate(cfg)``, then ``work(cfg, run_dir)`` in Hydra's run folder; returns (result, run_dir).
 
-    A bad config or checkpoint ends the app with one line naming the key or file, not a traceback.
+    A bad config or checkpoint, or a dead collector worker, ends the app with one line naming the key,
+    file or worker, not a traceback.
     """
     try:
         validate(cfg)
@@ -25,5 +27,5 @@ def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Calla
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         return work(cfg, run_dir), run_dir
-    except CheckpointError as err:
+    except (CheckpointError, CollectorError) as err:
         raise SystemExit(f"error: {err}") from None

@@ -49,6 +49,9 @@ CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon",
 def validate(cfg: DictConfig) -> None:
     """Check every key before anything starts; one clear error naming the key."""
     split_env_config(cfg.env)
+    if cfg.env.get("appearance", "sim") != "sim":
+        raise ConfigError(f"env.appearance: DQNs train in the sim look; {cfg.env.appearance!r} is held out for the "
+                          "real proxy (python -m abn_torchrl.evaluate)")  # fmt: skip
     t = cfg.train
     for key in ("frames", "num_workers", "frames_per_batch", "buffer_size", "batch_size", "updates_per_batch",
                 "target_update_interval", "eval_every_frames", "eval_episodes", "checkpoint_every_frames",
@@ -297,10 +300,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
 @hydra.main(config_path="../conf", config_name="train_dqn", version_base="1.3")
 def main(cfg: DictConfig) -> float:
     """Train; returns the final evaluation success rate (what ``hydra/sweeper=optuna`` maximises)."""
-    try:
-        summary, run_dir = run_app(cfg, validate, train)
-    except CollectorError as err:
-        raise SystemExit(f"error: {err}") from None
+    summary, run_dir = run_app(cfg, validate, train)
     print(f"trained {summary['frames']} frames in {summary['wall_time_s']:.0f} s; "
           f"eval success {summary['eval']['successes']}/{summary['eval']['trials']}; run folder {run_dir}")  # fmt: skip
     return summary["eval"]["success_rate"]

@@ -1,6 +1,6 @@
 """Hydra launchers and sweepers on train_dqn: the Slurm, joblib and Optuna configs compose, and an Optuna
 search runs its trials through the submitit launcher (``submitit_local``, the Slurm launcher's local twin),
-maximising the success rate train_dqn's main returns; the sweep summary reads the folder."""
+maximising the success rate train_dqn's main returns, into a sqlite study; the sweep summary reads the folder."""
 
 from __future__ import annotations
 
@@ -8,6 +8,7 @@ import json
 import subprocess
 import sys
 
+import optuna
 import pytest
 import yaml
 from hydra import compose, initialize_config_dir
@@ -47,8 +48,11 @@ def test_an_optuna_search_through_submitit_maximises_the_returned_success_rate(t
     sweep = tmp_path / "optuna"
     command = [sys.executable, "-m", "abn_torchrl.train_dqn", "-m", "+sweep=optuna_dqn", *TINY,
                "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=2", "hydra/launcher=submitit_local",
-               "hydra.launcher.timeout_min=10", f"hydra.sweep.dir={sweep}"]  # fmt: skip
+               "hydra.launcher.timeout_min=10", f"hydra.sweep.dir={sweep}",
+               f"hydra.sweeper.storage=sqlite:///{tmp_path}/study.db", "hydra.sweeper.study_name=tiny"]  # fmt: skip
     subprocess.run(command, check=True, capture_output=True, timeout=400)
+    stored = optuna.load_study(study_name="tiny", storage=f"sqlite:///{tmp_path}/study.db")
+    assert [t.state.name for t in stored.trials] == ["COMPLETE", "COMPLETE"]  # a resumable, persistent study
     assert any((sweep / ".submitit").iterdir())
     results = yaml.safe_load((sweep / "optimization_results.yaml").read_text())
     assert set(results["best_params"]) == SEARCHED

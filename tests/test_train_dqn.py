@@ -123,6 +123,7 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
         ("seed=999999", "eval_seed"),
         ("env.image_size=0", "env.image_size"),
         ("train.collector=spark", "train.collector"),
+        ("env.appearance=real", "env.appearance"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):
