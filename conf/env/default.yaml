@@ -31,3 +31,4 @@ rewards:
 jitter_m: 0.0                # per-episode furniture jitter (uniform +-), 0 = fixed layout
 jitter_deg: 0.0
 swap_prob: 0.0               # per-episode swap of same-kind furniture
+plan_on_nominal_layout: false  # plan on the layout file's furniture, collide with the shifted one (the real proxy's)
