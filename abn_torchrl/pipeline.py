@@ -2,7 +2,8 @@
 
 1. ``tour``: on each layout, plan an RRT* path, drive the scripted sub-goal follower along it and
    write the top-down map (path, sub-goals, trajectory) and a strip of ego views (sim and real).
-2. ``dqn``: train a DQN for ``env.input`` (or take ``dqn_checkpoint``) into ``dqn/``.
+2. ``dqn``: train a DQN for ``env.input`` (or take ``dqn_checkpoint``) into ``dqn/``; the later
+   stages use its best evaluated checkpoint (``best.pt``), as the committed agents do.
 3. ``navigation``: evaluate it on held-out episodes in simulation (trajectory plots).
 4. ``attention``: distil an attention branch on the frozen DQN into ``attention/`` (branch
    checkpoint, ``distill.json``, ``maps/``: per-action averages, sub-goal sweep, rollout GIFs).
@@ -150,7 +151,7 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
     stats = tour(cfg, run_dir)
     ok = sum(s["success"] for s in stats.values())
     print(f"tour: the scripted follower reached the goal in {ok}/{len(stats)} episodes")
-    checkpoint = cfg.dqn_checkpoint or train(cfg, run_dir / "dqn")["checkpoint"]
+    checkpoint = cfg.dqn_checkpoint or train(cfg, run_dir / "dqn")["best_checkpoint"]  # the best evaluated agent
     e = cfg.evaluate
     result = evaluate_checkpoint(str(checkpoint), e.trials, e.seed, e.trajectory_plots_per_layout, run_dir)
     distill_cfg = OmegaConf.create({"dqn_checkpoint": str(checkpoint), "seed": cfg.distill_seed, "distill": cfg.distill,
