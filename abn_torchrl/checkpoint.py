@@ -1,50 +1,22 @@
-"""Checkpoints and result files: atomic writes, and safe loading (``torch.load(weights_only=True)``)."""
+"""Checkpoints: atomic writes (:mod:`abn_torchrl.atomic`, re-exported here), and safe loading
+(``torch.load(weights_only=True)``)."""
 
 from __future__ import annotations
 
-import os
 import pickle
-import tempfile
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any, BinaryIO
+from typing import Any
 
 import torch
 
-TEMP_SUFFIX = ".tmp"  # write_atomic's temporary files: ".<name>.<random>.tmp" next to the target
+from abn_torchrl.atomic import TEMP_SUFFIX, write_atomic, write_text_atomic
+
+__all__ = ["TEMP_SUFFIX", "CheckpointError", "load_checkpoint", "load_state", "save_checkpoint", "write_atomic",
+           "write_text_atomic"]  # fmt: skip
 
 
 class CheckpointError(RuntimeError):
     """A checkpoint that is missing, unreadable, of another kind, or does not fit the model."""
-
-
-def write_atomic(path: str | Path, write: Callable[[BinaryIO], None]) -> Path:
-    """Create ``path`` with ``write(file)`` atomically: into a temporary file in the same folder,
-    synced, then renamed over ``path``, so a kill never leaves half a file behind."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TEMP_SUFFIX)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(tmp, 0o644)  # mkstemp makes the file private; results are ordinary data
-        os.replace(tmp, path)
-        directory = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(directory)  # make the rename itself durable
-        finally:
-            os.close(directory)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
-def write_text_atomic(path: str | Path, text: str) -> Path:
-    """Write a result file (JSON, markdown, YAML) atomically; see :func:`write_atomic`."""
-    return write_atomic(path, lambda f: f.write(text.encode()))
 
 
 def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:

@@ -15,6 +15,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from abn_torchrl.atomic import save_figure, write_atomic  # noqa: E402
 from abn_torchrl.envs.home_nav import ACTION_NAMES  # noqa: E402
 from abn_torchrl.scene.layout import Layout  # noqa: E402
 from abn_torchrl.scene.renderer import SEMANTIC_PALETTE  # noqa: E402
@@ -80,8 +81,7 @@ def save_per_action_average(
         )
     fig.colorbar(shown, ax=axes[1, :].tolist(), fraction=0.025, label="attention (shared scale)")
     fig.suptitle("Averaged inputs and attention maps per selected action", fontsize=10)
-    filename.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(filename, bbox_inches="tight")
+    save_figure(fig, filename, bbox_inches="tight")
     plt.close(fig)
     return stats
 
@@ -107,8 +107,7 @@ def save_subgoal_sweep(
     for j, label in enumerate(labels):
         axes[0, j + 1].set_title(label, fontsize=8)
     fig.colorbar(shown, ax=axes.ravel().tolist(), fraction=0.02, label="attention (shared scale)")
-    filename.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(filename, bbox_inches="tight")
+    save_figure(fig, filename, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -152,6 +151,4 @@ def save_rollout_gif(
         fig.savefig(buffer, format="png")
         plt.close(fig)
         frames.append(imageio.imread(buffer.getvalue()))
-    filename.parent.mkdir(parents=True, exist_ok=True)
-    imageio.mimsave(filename, frames, duration=1000 / fps, loop=0)
-    return filename
+    return write_atomic(filename, lambda f: imageio.mimsave(f, frames, format="GIF", duration=1000 / fps, loop=0))

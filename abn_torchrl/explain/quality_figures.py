@@ -11,12 +11,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from abn_torchrl.atomic import save_figure  # noqa: E402
 from abn_torchrl.explain.figures import CMAP, input_to_rgb, overlay  # noqa: E402
 
 
 def _save(fig, filename: Path) -> None:
-    filename.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(filename, bbox_inches="tight")
+    save_figure(fig, filename, bbox_inches="tight")
     plt.close(fig)
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-import io
+from collections.abc import Iterable
 from pathlib import Path
 
 import matplotlib
@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from abn_torchrl.checkpoint import write_atomic, write_text_atomic  # noqa: E402
+from abn_torchrl.atomic import save_figure, write_text_atomic  # noqa: E402
 
 
 def read_csv_scalars(log_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -25,14 +25,17 @@ def read_csv_scalars(log_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndar
     return scalars
 
 
-def trim_csv_scalars(log_dir: str | Path, max_step: float) -> None:
-    """Keep, in every ``scalars/*.csv`` under ``log_dir``, the complete rows up to ``max_step``.
+def trim_csv_scalars(log_dir: str | Path, max_step: float, names: Iterable[str] | None = None) -> None:
+    """Keep, in every ``scalars/*.csv`` under ``log_dir`` (those of the scalars in ``names``, if given),
+    the complete rows up to ``max_step``.
 
     A resumed run calls this with its checkpoint's frame count: the rows a killed run logged after its
     last checkpoint are logged again by the resumed run, and a row cut by the kill (no newline) goes.
     Each file is rewritten atomically.
     """
     for path in sorted(Path(log_dir).rglob("scalars/*.csv")):
+        if names is not None and path.stem not in names:
+            continue
         text = path.read_text()
         rows = [row for row in text.splitlines(keepends=True) if row.endswith("\n") and _step(row) <= max_step]
         if "".join(rows) != text:
@@ -72,7 +75,6 @@ def plot_learning_curves(
     if title:
         axes[0, 0].set_title(title)
     fig.tight_layout()
-    image = io.BytesIO()
-    fig.savefig(image, format="png")
+    path = save_figure(fig, filename)
     plt.close(fig)
-    return write_atomic(filename, lambda f: f.write(image.getvalue()))
+    return path

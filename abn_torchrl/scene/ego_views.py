@@ -10,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from abn_torchrl.atomic import save_figure  # noqa: E402
 from abn_torchrl.scene.renderer import SEMANTIC_CLASSES, SEMANTIC_PALETTE  # noqa: E402
 
 
@@ -28,8 +29,6 @@ def save_ego_strip(
     filename: str | Path, rows: dict[str, list[np.ndarray]], column_titles: list[str] | None = None
 ) -> Path:
     """Write a grid of RGB frames, one labelled row per entry of ``rows`` (all rows equally long)."""
-    filename = Path(filename)
-    filename.parent.mkdir(parents=True, exist_ok=True)
     n_cols = max(len(frames) for frames in rows.values())
     fig, axes = plt.subplots(len(rows), n_cols, figsize=(1.6 * n_cols + 0.8, 1.6 * len(rows)), dpi=120, squeeze=False)
     for r, (label, frames) in enumerate(rows.items()):
@@ -46,6 +45,6 @@ def save_ego_strip(
     handles = [plt.Rectangle((0, 0), 1, 1, color=SEMANTIC_PALETTE[i] / 255) for i in range(len(SEMANTIC_CLASSES))]
     fig.legend(handles, SEMANTIC_CLASSES, loc="lower center", ncol=3, fontsize=7, frameon=False)
     fig.tight_layout(rect=(0, 0.05, 1, 1))
-    fig.savefig(filename)
+    save_figure(fig, filename)
     plt.close(fig)
-    return filename
+    return Path(filename)

@@ -12,6 +12,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
+from abn_torchrl.atomic import save_figure  # noqa: E402
 from abn_torchrl.scene.geometry import rect_corners  # noqa: E402
 from abn_torchrl.scene.layout import Layout  # noqa: E402
 
@@ -69,11 +70,9 @@ def draw_layout(
 
 def save_topdown(filename: str | Path, layout: Layout, **overlays) -> Path:
     """Write a top-down PNG of ``layout`` with optional overlays (see :func:`draw_layout`)."""
-    filename = Path(filename)
-    filename.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(7.4, 6 * layout.size[1] / layout.size[0] + 0.4), dpi=130)
     draw_layout(ax, layout, **overlays)
     fig.tight_layout()
-    fig.savefig(filename)
+    save_figure(fig, filename)
     plt.close(fig)
-    return filename
+    return Path(filename)
