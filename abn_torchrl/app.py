@@ -18,7 +18,7 @@ def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Calla
     """``validate(cfg)``, then ``work(cfg, run_dir)`` in Hydra's run folder; returns (result, run_dir).
 
     A bad config or checkpoint, or a dead collector worker, ends the app with one line naming the key,
-    file or worker, not a traceback.
+    file or worker, not a traceback, whether ``validate`` or the work finds it.
     """
     try:
         validate(cfg)
@@ -27,5 +27,7 @@ def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Calla
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     try:
         return work(cfg, run_dir), run_dir
+    except ConfigError as err:
+        raise SystemExit(f"config error: {err}") from None
     except (CheckpointError, CollectorError) as err:
         raise SystemExit(f"error: {err}") from None

@@ -3,7 +3,8 @@
 Collect with epsilon-greedy -> store in the replay buffer -> sample -> DQNLoss -> optimiser and
 target update -> push weights to the workers; evaluate greedily on held-out episodes and
 checkpoint every N frames. ``resume=PATH`` (a checkpoint or run folder), or re-running in a run
-folder that has a checkpoint, continues where it stopped. A collector worker that dies ends the run with
+folder that has a checkpoint with the same config (up to ``RESUMABLE_KEYS``), continues where it stopped.
+A collector worker that dies ends the run with
 a checkpoint and one error line. ``main`` returns the final evaluation success rate, the objective of
 an Optuna sweep (``+sweep=optuna_dqn``).
 """
@@ -13,7 +14,6 @@ from __future__ import annotations
 import importlib.util
 import json
 import os
-import shutil
 import time
 from functools import partial
 from pathlib import Path
@@ -31,6 +31,7 @@ from torchrl.record import CSVLogger, TensorboardLogger
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
+from abn_torchrl.atomic import copy_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint, write_text_atomic
 from abn_torchrl.collectors import COLLECTORS, CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
@@ -43,7 +44,13 @@ from abn_torchrl.transforms import SelectInput
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
 STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
+EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
 CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon", "eval_success_rate", "eval_spl"]
+# a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
+# RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
+TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
+RESUMABLE_KEYS = ("train.frames", "train.num_workers", "train.collector", "train.ray", "train.torch_threads",
+                  "train.eval_every_frames", "train.checkpoint_every_frames")  # fmt: skip
 
 
 def validate(cfg: DictConfig) -> None:
@@ -149,6 +156,39 @@ def resolve_resume(cfg: DictConfig, run_dir: Path) -> Path | None:
     return own if own.is_file() else None
 
 
+def _flatten(node: object, prefix: str = "") -> dict[str, object]:
+    if isinstance(node, dict) and node:
+        return {k: v for key, value in node.items() for k, v in _flatten(value, f"{prefix}{key}.").items()}
+    return {prefix.removesuffix("."): node}
+
+
+def _resumable(key: str) -> bool:
+    return any(key == k or key.startswith(f"{k}.") for k in RESUMABLE_KEYS)
+
+
+def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
+    """Refuse to continue the run folder's own checkpoint under another config.
+
+    A re-run in a folder that holds ``checkpoints/dqn.pt`` resumes it implicitly; that is only right
+    for the same run (a killed or requeued job). A new config in an old folder (e.g. an Optuna trial
+    whose job number restarted at 0 in a fixed ``hydra.sweep.dir``) would otherwise take over another
+    run's weights, optimiser and results. ``TRAINING_KEYS`` are compared, except ``RESUMABLE_KEYS``.
+    """
+    current = OmegaConf.to_container(cfg, resolve=True)
+    stored = {key: stored.get(key, "<unset>") for key in TRAINING_KEYS}
+    if isinstance(stored["env"], dict):
+        stored["env"] = {k: v for k, v in stored["env"].items() if k != "shader"}  # a removed option
+    old, new = _flatten(stored), _flatten({key: current.get(key, "<unset>") for key in TRAINING_KEYS})
+    old, new = ({k: v for k, v in d.items() if not _resumable(k)} for d in (old, new))
+    differ = sorted(k for k in old.keys() | new.keys() if old.get(k, "<unset>") != new.get(k, "<unset>"))
+    if differ:
+        shown = ", ".join(f"{k} ({old.get(k, '<unset>')!r} -> {new.get(k, '<unset>')!r})" for k in differ[:6])
+        more = f" and {len(differ) - 6} more" if len(differ) > 6 else ""
+        raise ConfigError(f"{checkpoint} belongs to a run with another config: {shown}{more}. Re-run with that "
+                          "config to continue it, use a new run folder (hydra.run.dir / hydra.sweep.dir), or pass "
+                          f"resume={checkpoint} to start from it on purpose")  # fmt: skip
+
+
 def make_logger(cfg: DictConfig, run_dir: Path):
     if cfg.train.logger == "tensorboard":
         return TensorboardLogger(exp_name="dqn", log_dir=str(run_dir / "logs"))
@@ -175,9 +215,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
 
     frames, updates, wall, best = 0, 0, 0.0, {"success_rate": -1.0, "frames": 0}
+    eval_metrics, evaluated_at = {}, None  # the last evaluation and its frame count
     resume = resolve_resume(cfg, run_dir)
     if resume is not None:
         state = load_checkpoint(resume, "dqn")
+        if not cfg.resume:
+            check_same_run(cfg, state.get("config", {}), resume)
         missing = [key for key in ("optimizer", "egreedy", "torch_rng") if key not in state]
         if missing:
             raise CheckpointError(f"checkpoint {resume} cannot be resumed: it holds no {', '.join(missing)} "
@@ -187,15 +230,18 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         load_state(egreedy, state["egreedy"], "exploration state", resume)
         frames, updates, wall = state["frames"], state["updates"], state["wall_time_s"]
         best = state.get("best", best)
+        if state.get("evaluated_at") == frames:  # killed after the final checkpoint: no second evaluation
+            eval_metrics, evaluated_at = state["eval"], frames
         torch.set_rng_state(state["torch_rng"])
-        trim_csv_scalars(run_dir / "logs", frames)  # drop what a killed run logged after its checkpoint
+        trim_csv_scalars(run_dir / "logs", frames)  # drop what a killed run logged after its checkpoint,
+        if evaluated_at != frames:  # and an evaluation at the checkpoint's frames that the checkpoint missed
+            trim_csv_scalars(run_dir / "logs", frames - 1, names=EVAL_SCALARS)
         print(f"resuming from {resume} at {frames} frames")
         source = Path(resume)
         source_best = source.parent / "best.pt" if source.is_file() else source / "checkpoints" / "best.pt"
         own_best = run_dir / "checkpoints" / "best.pt"
         if source_best.is_file() and not own_best.is_file():
-            own_best.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(source_best, own_best)
+            copy_atomic(source_best, own_best)
     if frames >= t.frames:
         print(f"already trained for {frames} frames (train.frames={t.frames})")
 
@@ -207,16 +253,16 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         save_checkpoint(run_dir / "checkpoints" / name, {
             "kind": "dqn", "loss": loss.state_dict(), "optimizer": optimizer.state_dict(),
             "egreedy": egreedy.state_dict(), "frames": frames, "updates": updates, "wall_time_s": wall,
-            "best": best, "torch_rng": torch.get_rng_state(), "config": OmegaConf.to_container(cfg, resolve=True),
+            "best": best, "eval": eval_metrics, "evaluated_at": evaluated_at, "torch_rng": torch.get_rng_state(),
+            "config": OmegaConf.to_container(cfg, resolve=True),
         })  # fmt: skip
 
     def evaluate() -> dict:
         """Greedy trials on the fixed evaluation seeds; the best agent so far is kept as best.pt."""
         with torch.no_grad():
             metrics = summarize(run_trials(eval_env, actor, eval_seeds))
-        logger.log_scalar("eval_success_rate", metrics["success_rate"], step=frames)
-        logger.log_scalar("eval_spl", metrics["spl"], step=frames)
-        logger.log_scalar("eval_collisions", metrics["collisions"], step=frames)
+        for name in EVAL_SCALARS:
+            logger.log_scalar(name, metrics[name.removeprefix("eval_")], step=frames)
         if metrics["success_rate"] > best["success_rate"]:
             best.update(success_rate=metrics["success_rate"], frames=frames, wall_time_s=wall)
             checkpoint("best.pt")
@@ -231,7 +277,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         ray_cfg = OmegaConf.to_container(t.ray, resolve=True)
         collector = make_collector(t.collector, env_fn, explore, seeds, t.frames_per_batch, remaining, ray_cfg)
 
-    recent_success, recent_return, eval_metrics, evaluated_at = [], [], {}, None
+    recent_success, recent_return = [], []
     progress = tqdm(total=t.frames, initial=frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
     next_eval = (frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames

@@ -6,7 +6,7 @@ import pytest
 import torch
 import yaml
 
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
@@ -55,6 +55,39 @@ def test_resume_continues_frames_optimiser_and_exploration(compose_config, tmp_p
     loss_csv = (tmp_path / "logs" / "dqn" / "scalars" / "train_loss.csv").read_text().splitlines()
     steps = [int(float(line.split(",")[0])) for line in loss_csv]
     assert min(steps) <= 128 < max(steps) == 256  # one curve across both runs
+
+
+def test_a_rerun_in_a_run_folder_with_another_config_is_refused(compose_config, tmp_path):
+    train(compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"]), tmp_path)
+    other = compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1", "train.lr=1e-4",
+                                         "train.eps_end=0.05"])  # fmt: skip
+    with pytest.raises(ConfigError, match=r"another config: train\.eps_end \(0\.1 -> 0\.05\), train\.lr") as err:
+        train(other, tmp_path)  # e.g. a new Optuna trial given an old trial's folder
+    assert "resume=" in str(err.value)
+    longer = compose_config("train_dqn", [*TINY, "train.frames=96", "train.num_workers=1",
+                                          "train.checkpoint_every_frames=32"])  # fmt: skip
+    assert train(longer, tmp_path)["frames"] == 96  # the same run, longer: resumes
+    again = compose_config("train_dqn", [*TINY, "train.frames=96", "train.num_workers=1", "train.lr=1e-4",
+                                         f"resume={tmp_path}"])  # fmt: skip
+    assert train(again, tmp_path / "fine_tune")["frames"] == 96  # an explicit resume may change the config
+
+
+def test_a_run_killed_after_its_final_checkpoint_is_not_evaluated_twice(compose_config, tmp_path):
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"])
+    first = train(cfg, tmp_path)
+    (tmp_path / "train.json").unlink()  # the kill came between the final checkpoint and train.json
+    second = train(cfg, tmp_path)
+    assert second["eval"] == first["eval"] and second["frames"] == 64
+    for name in ("eval_success_rate", "eval_spl", "eval_collisions"):
+        rows = (tmp_path / "logs" / "dqn" / "scalars" / f"{name}.csv").read_text().splitlines()
+        assert len(rows) == 1, rows
+
+    state = load_checkpoint(tmp_path, "dqn")  # a kill after the final evaluation, before its checkpoint
+    state["evaluated_at"] = None
+    save_checkpoint(tmp_path / "checkpoints" / "dqn.pt", state)
+    train(cfg, tmp_path)
+    rows = (tmp_path / "logs" / "dqn" / "scalars" / "eval_success_rate.csv").read_text().splitlines()
+    assert len(rows) == 1, rows  # the unrecorded evaluation's row is replaced, not repeated
 
 
 def test_an_exported_agent_cannot_be_resumed_but_loads(compose_config, tmp_path):
