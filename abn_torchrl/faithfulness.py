@@ -2,9 +2,10 @@
 
 For every (DQN, attention branch) pair in ``runs``: visit held-out states with the DQN -> compute
 each method's map of the DQN's greedy action -> deletion and insertion curves scored by the frozen
-DQN (accuracy and RISE's probability) and by the branch's own output -> AUCs with stratified
-bootstrap intervals and paired tests against the attention map, pooled over the runs -> the
-model-randomisation sanity check -> ``explain.json``, ``auc.md``, curve plots and map grids.
+DQN (accuracy and RISE's probability) and by the branch's own output -> AUCs with bootstrap
+intervals that resample whole episodes within each run, paired tests against the attention map,
+pooled over the runs, per run, and their spread across runs -> the model-randomisation sanity
+check -> ``explain.json``, ``auc.md``, curve plots and map grids.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
 from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_positive_int
 from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, sweep_picks, train_branch
+from abn_torchrl.distill import validate as validate_distill
 from abn_torchrl.envs.home_nav import ACTION_NAMES
 from abn_torchrl.explain.metrics import MODES, auc, causal_curve
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
@@ -39,7 +41,8 @@ CHUNK = 64
 
 
 def validate_settings(cfg: DictConfig) -> None:
-    """Check the ``explain`` group (the pipeline checks it before its checkpoints exist)."""
+    """Check the ``explain`` group and the ``distill`` group its sanity check trains with (the
+    pipeline checks them before its checkpoints exist)."""
     e = cfg.explain
     for key in ("states", "step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
         require_positive_int(e[key], f"explain.{key}")
@@ -50,13 +53,24 @@ def validate_settings(cfg: DictConfig) -> None:
     require_choices(e.methods, METHODS, "explain.methods")
     if REFERENCE not in e.methods:
         raise ConfigError(f"explain.methods must include {REFERENCE!r}, the map the baselines are compared with")
-    for key in ("temperature", "smoothgrad_noise", "perturbation_sigma"):
+    for key in ("temperature", "smoothgrad_noise", "perturbation_sigma", "perturbation_blur_sigma"):
         if not e[key] > 0:
             raise ConfigError(f"explain.{key} must be positive, got {e[key]!r}")
     if not 0 <= e.epsilon <= 1:
         raise ConfigError(f"explain.epsilon must be in [0, 1], got {e.epsilon}")
+    s = e.sanity
     for key in ("states", "frames", "epochs"):
-        require_positive_int(e.sanity[key], f"explain.sanity.{key}")
+        require_positive_int(s[key], f"explain.sanity.{key}")
+    if s.frames > 500 and s.frames % 500:
+        raise ConfigError(f"explain.sanity.frames ({s.frames}) must be at most 500 or a multiple of 500 "
+                          "(collector batches)")  # fmt: skip
+    milestones = list(s.milestones)
+    for m in milestones:
+        require_positive_int(m, "explain.sanity.milestones")
+    if milestones != sorted(set(milestones)) or (milestones and milestones[-1] >= s.epochs):
+        raise ConfigError(f"explain.sanity.milestones must be increasing epochs below explain.sanity.epochs "
+                          f"({s.epochs}), got {milestones}")  # fmt: skip
+    validate_distill(cfg)
 
 
 def validate(cfg: DictConfig) -> None:
@@ -113,7 +127,8 @@ def saliency_maps(method, images: torch.Tensor, subgoals: torch.Tensor) -> tuple
 def method_options(e: DictConfig, seed: int) -> dict:
     return {"seed": seed, "smoothgrad_samples": e.smoothgrad_samples, "smoothgrad_noise": e.smoothgrad_noise,
             "ig_steps": e.ig_steps, "perturbation_sigma": e.perturbation_sigma,
-            "perturbation_stride": e.perturbation_stride}  # fmt: skip
+            "perturbation_stride": e.perturbation_stride,
+            "perturbation_blur_sigma": e.perturbation_blur_sigma}  # fmt: skip
 
 
 def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch.Tensor, subgoals: torch.Tensor,
@@ -127,7 +142,7 @@ def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch
         maps, seconds = saliency_maps(method, images, subgoals)
         results[name] = {"maps": maps, "seconds_per_map": seconds}
         for mode in MODES:
-            curves = causal_curve(score, images, maps, mode, e.step)
+            curves = causal_curve(score, images, maps, mode, e.step, seed=cfg.seed)
             results[name][mode] = {"auc": auc(curves).numpy(), "mean_curve": curves.mean(0).numpy()}
     return results
 
@@ -164,30 +179,66 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
                 for models in (original, randomised)]  # fmt: skip
         rho = spearman_per_map(maps[0][:n], maps[1][:n])
         result["tests"][test] = {"spearman_mean": float(rho.mean()), "spearman_median": float(np.median(rho)),
-                                 "states": n}  # fmt: skip
+                                 "abs_spearman_mean": float(np.abs(rho).mean()), "states": n}  # fmt: skip
         pairs[test] = (maps[0][n:].numpy(), maps[1][n:].numpy())
     return result | {"figure_pairs": pairs}
 
 
-def pooled_statistics(per_run: dict[str, dict], cfg: DictConfig) -> tuple[dict, dict]:
-    """Mean AUC with a 95 % interval per method, mode and score over all runs' states (resampled
-    within each run), and the paired comparison of the attention map with every other method."""
+def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: DictConfig) -> tuple[dict, dict]:
+    """Mean AUC with a 95 % interval per method, mode and score over all runs' states (whole
+    episodes resampled within each run), and the paired comparison of the attention map with every
+    other method (Wilcoxon on per-episode mean differences). ``episodes`` holds each run's episode
+    id per state."""
     e = cfg.explain
-    strata = np.concatenate([np.full(len(next(iter(r.values()))["deletion"]["auc"]), i)
-                             for i, r in enumerate(per_run.values())])  # fmt: skip
+    strata = np.concatenate([np.full(len(ids), i) for i, ids in enumerate(episodes.values())])
+    clusters = unique_episodes(episodes)
 
     def pooled(method: str, mode: str) -> np.ndarray:
         return np.concatenate([r[method][mode]["auc"] for r in per_run.values()])
 
     intervals, paired = {}, {}
     for method in e.methods:
-        intervals[method] = {mode: {score: bootstrap_mean(pooled(method, mode)[:, k], strata, e.bootstrap, seed=k)
+        intervals[method] = {mode: {score: bootstrap_mean(pooled(method, mode)[:, k], strata, e.bootstrap, seed=k,
+                                                          clusters=clusters)
                                     for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
         if method != REFERENCE:
             paired[method] = {mode: {score: paired_comparison(pooled(REFERENCE, mode)[:, k],
-                                                              pooled(method, mode)[:, k], strata, e.bootstrap, seed=k)
+                                                              pooled(method, mode)[:, k], strata, e.bootstrap, seed=k,
+                                                              clusters=clusters)
                                      for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
     return intervals, paired
+
+
+def unique_episodes(episodes: dict[str, np.ndarray]) -> np.ndarray:
+    """The runs' episode ids per state made unique across runs (each run's ids shifted past the last's)."""
+    out, offset = [], 0
+    for ids in episodes.values():
+        ids = np.asarray(ids, dtype=np.int64)
+        out.append(ids - ids.min() + offset)
+        offset = int(out[-1].max()) + 1
+    return np.concatenate(out)
+
+
+def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: DictConfig) -> tuple[dict, dict]:
+    """Per run: mean AUC with its own episode-bootstrap interval; per method, mode and score: the
+    spread of the run means across runs (their mean, standard deviation, min and max)."""
+    e = cfg.explain
+    by_run = {name: {method: {mode: {score: bootstrap_mean(r[method][mode]["auc"][:, k], None, e.bootstrap, seed=k,
+                                                           clusters=episodes[name])
+                                     for k, score in enumerate(SCORES)} for mode in MODES} for method in e.methods}
+              for name, r in per_run.items()}  # fmt: skip
+    spread = {}
+    for method in e.methods:
+        spread[method] = {}
+        for mode in MODES:
+            spread[method][mode] = {}
+            for score in SCORES:
+                means = np.array([by_run[name][method][mode][score]["mean"] for name in per_run])
+                spread[method][mode][score] = {
+                    "mean_of_runs": float(means.mean()), "std": float(means.std(ddof=1)) if len(means) > 1 else 0.0,
+                    "min": float(means.min()), "max": float(means.max()), "runs": len(means),
+                }  # fmt: skip
+    return by_run, spread
 
 
 def target_check(intervals: dict) -> dict:
@@ -204,13 +255,16 @@ def target_check(intervals: dict) -> dict:
     return out
 
 
-def auc_table(intervals: dict, paired: dict, per_run: dict, seconds: dict) -> str:
+def auc_table(intervals: dict, paired: dict, by_run: dict, spread: dict, seconds: dict, episodes: dict) -> str:
     def cell(x: dict) -> str:
         return f"{x['mean']:.3f} [{x['low']:.3f}, {x['high']:.3f}]"
 
+    counts = ", ".join(f"{name} {len(np.unique(ids))}" for name, ids in episodes.items())
     lines = ["## AUC, mean over states [95 % bootstrap interval]", "",
              "Deletion: lower is better. Insertion: higher is better. Scored by the frozen DQN (accuracy = "
              "still picks its action; probability = softmax of its Q-values at that action) and by the branch.", "",
+             "The intervals resample whole episodes within each run (cluster bootstrap; episodes per run: "
+             f"{counts}); the paired tests' Wilcoxon p-values are over per-episode mean differences.", "",
              "| method | deletion, DQN accuracy | deletion, DQN probability | insertion, DQN accuracy | "
              "insertion, DQN probability | deletion, branch accuracy | insertion, branch accuracy | s per map |",
              "|---|---|---|---|---|---|---|---:|"]  # fmt: skip
@@ -219,7 +273,8 @@ def auc_table(intervals: dict, paired: dict, per_run: dict, seconds: dict) -> st
                  ("insertion", "dqn_accuracy"), ("insertion", "dqn_probability"), ("deletion", "branch_accuracy"),
                  ("insertion", "branch_accuracy")]]  # fmt: skip
         lines.append(f"| {method} | " + " | ".join(cells) + f" | {seconds[method]:.4f} |")
-    lines += ["", f"## Paired: {REFERENCE} minus baseline, same states (mean [95 % interval], Wilcoxon p)", "",
+    lines += ["", f"## Paired: {REFERENCE} minus baseline, same states (mean [95 % interval], Wilcoxon p over "
+              "episodes)", "",
               "| baseline | deletion, DQN accuracy | deletion, DQN probability | insertion, DQN accuracy | "
               "insertion, DQN probability |", "|---|---|---|---|---|"]  # fmt: skip
     for method, by_mode in paired.items():
@@ -230,22 +285,48 @@ def auc_table(intervals: dict, paired: dict, per_run: dict, seconds: dict) -> st
             p = "n/a" if d["wilcoxon_p"] is None else f"{d['wilcoxon_p']:.1e}"
             cells.append(f"{d['mean_difference']:+.3f} [{d['low']:+.3f}, {d['high']:+.3f}], p={p}")
         lines.append(f"| {method} | " + " | ".join(cells) + " |")
-    lines += ["", "## Per run: mean AUC (DQN probability), deletion / insertion", "",
-              "| method | " + " | ".join(per_run) + " |", "|---|" + "---|" * len(per_run)]  # fmt: skip
+    lines += ["", "## Per run: mean AUC [95 % episode-bootstrap interval], DQN probability", "",
+              "| method | mode | " + " | ".join(by_run) + " | across runs: mean (std) [min, max] |",
+              "|---|---|" + "---|" * len(by_run) + "---|"]  # fmt: skip
     for method in intervals:
-        cells = [f"{r[method]['deletion']['auc'][:, 1].mean():.3f} / {r[method]['insertion']['auc'][:, 1].mean():.3f}"
-                 for r in per_run.values()]  # fmt: skip
-        lines.append(f"| {method} | " + " | ".join(cells) + " |")
+        for mode in MODES:
+            cells = [cell(r[method][mode]["dqn_probability"]) for r in by_run.values()]
+            x = spread[method][mode]["dqn_probability"]
+            lines.append(
+                f"| {method} | {mode} | "
+                + " | ".join(cells)
+                + f" | {x['mean_of_runs']:.3f} ({x['std']:.3f}) [{x['min']:.3f}, {x['max']:.3f}] |"
+            )
+    lines += [
+        "",
+        "## Across runs, deletion, DQN accuracy: mean of the run means (std) [min, max]",
+        "",
+        "| method | " + " | ".join(by_run) + " | across runs |",
+        "|---|" + "---|" * len(by_run) + "---|",
+    ]
+    for method in intervals:
+        cells = [cell(r[method]["deletion"]["dqn_accuracy"]) for r in by_run.values()]
+        x = spread[method]["deletion"]["dqn_accuracy"]
+        lines.append(
+            f"| {method} | "
+            + " | ".join(cells)
+            + f" | {x['mean_of_runs']:.3f} ({x['std']:.3f}) [{x['min']:.3f}, {x['max']:.3f}] |"
+        )
     return "\n".join(lines) + "\n"
 
 
 def sanity_table(sanity: dict) -> str:
     lines = ["## Sanity check: Spearman correlation of maps with those of a randomised model", "",
-             "A faithful method loses the correlation (near 0) when the model it explains is randomised.", "",
-             "| run | test | mean rho | median rho | states |", "|---|---|---:|---:|---:|"]  # fmt: skip
+             "A faithful method loses the correlation (|rho| near 0) when the model it explains is randomised; "
+             "a strongly negative rho is an inverted ranking, not a lost one.", "",
+             "| run | test | mean rho | median rho | mean abs rho | states |",
+             "|---|---|---:|---:|---:|---:|"]  # fmt: skip
     for run, result in sanity.items():
         for test, r in result["tests"].items():
-            lines.append(f"| {run} | {test} | {r['spearman_mean']:.3f} | {r['spearman_median']:.3f} | {r['states']} |")
+            lines.append(
+                f"| {run} | {test} | {r['spearman_mean']:.3f} | {r['spearman_median']:.3f} | "
+                f"{r['abs_spearman_mean']:.3f} | {r['states']} |"
+            )
     lines += ["", "Validation agreement of the branch retrained on the randomised-trunk DQN: " + ", ".join(
         f"{run} {r['retrained_branch_agreement']:.3f}" for run, r in sanity.items())]  # fmt: skip
     return "\n".join(lines) + "\n"
@@ -254,13 +335,14 @@ def sanity_table(sanity: dict) -> str:
 def explain(cfg: DictConfig, run_dir: Path) -> dict:
     torch.set_num_threads(cfg.torch_threads)
     e = cfg.explain
-    per_run, sanity, meta = {}, {}, {}
+    per_run, sanity, meta, episodes = {}, {}, {}, {}
     for name, run in cfg.runs.items():
         dqn, train_cfg = load_dqn_network(run.dqn)
         branch = load_branch(run.branch, dqn)
         env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
         states = collect_dataset(dqn, env_cfg, e.states, e.epsilon, cfg.seed)
         images, subgoals = states["image"], states["subgoal_features"]
+        episodes[name] = states["collector", "traj_ids"].numpy()
         per_run[name] = faithfulness_of_run(dqn, branch, images, subgoals, cfg)
         picks = sweep_picks(states["collector", "traj_ids"], e.examples)
         actions = [ACTION_NAMES[a] for a in dqn(images[picks], subgoals[picks]).argmax(-1)]
@@ -276,9 +358,11 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
             {t: r["spearman_mean"] for t, r in sanity[name]["tests"].items()},
             env_cfg["input"],
         )
-        meta[name] = {"dqn": str(run.dqn), "branch": str(run.branch), "input": env_cfg["input"], "states": len(images)}
+        meta[name] = {"dqn": str(run.dqn), "branch": str(run.branch), "input": env_cfg["input"], "states": len(images),
+                      "episodes": len(np.unique(episodes[name]))}  # fmt: skip
 
-    intervals, paired = pooled_statistics(per_run, cfg)
+    intervals, paired = pooled_statistics(per_run, episodes, cfg)
+    by_run, spread = per_run_statistics(per_run, episodes, cfg)
     seconds = {m: float(np.mean([r[m]["seconds_per_map"] for r in per_run.values()])) for m in e.methods}
     for mode in MODES:
         mean_curves = {m: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0) for m in e.methods}
@@ -292,12 +376,14 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
         )
     result = {
         "runs": meta, "scores": SCORES, "auc": intervals, "paired_with_attention": paired,
+        "auc_per_run": by_run, "auc_across_runs": spread,
         "target": target_check(intervals), "sanity": sanity, "seconds_per_map": seconds,
         "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
                             for mode in MODES} for m in e.methods},
         "config": OmegaConf.to_container(cfg, resolve=True),
     }  # fmt: skip
-    write_text_atomic(run_dir / "auc.md", auc_table(intervals, paired, per_run, seconds) + "\n" + sanity_table(sanity))
+    table = auc_table(intervals, paired, by_run, spread, seconds, episodes)
+    write_text_atomic(run_dir / "auc.md", table + "\n" + sanity_table(sanity))
     write_text_atomic(run_dir / "explain.json", json.dumps(result, indent=2))
     return result
 

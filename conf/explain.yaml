@@ -1,9 +1,10 @@
-# python -m abn_torchrl.explain [runs=semantic_seeds] [preset=quick|paper]: how faithful each saliency
+# python -m abn_torchrl.explain [runs=semantic] [preset=quick|paper]: how faithful each saliency
 # method is to the frozen DQN's decisions (deletion / insertion, intervals, sanity check).
 defaults:
   - explain: default
   - distill: default         # the sanity check retrains a branch with distill's optimiser settings
-  - runs: semantic           # conf/runs/: the (dqn, branch) checkpoint pairs, by name
+  - maps: default            # read only by distill's config check, which also covers the distill group
+  - runs: semantic_seeds     # conf/runs/: the (dqn, branch) checkpoint pairs, by name (3 semantic DQN seeds)
   - _self_
   - preset: null
 

@@ -14,7 +14,7 @@ from abn_torchrl.faithfulness import SCORES, explain, validate
 
 SMALL = ["explain.states=40", "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
-         "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=1",
+         "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=2",
          "explain.sanity.milestones=[1]"]  # fmt: skip
 
 
@@ -41,10 +41,19 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
     deletion_start = np.array(saved["mean_curves"]["attention"]["deletion"])[0]
     assert deletion_start[0] == 1.0 and deletion_start[2] == 1.0  # unperturbed: both keep their own decision
     assert saved["runs"]["a"]["states"] == 40 and set(saved["sanity"]) == {"a", "b"}
+    assert 1 <= saved["runs"]["a"]["episodes"] <= 40
     for test in saved["sanity"]["a"]["tests"].values():
         assert -1 <= test["spearman_mean"] <= 1 and test["states"] == 20
+        assert abs(test["spearman_mean"]) <= test["abs_spearman_mean"] <= 1
+    for method in METHODS:
+        runs_means = [saved["auc_per_run"][r][method]["deletion"]["dqn_probability"] for r in ("a", "b")]
+        assert all(x["low"] <= x["mean"] <= x["high"] for x in runs_means)
+        spread = saved["auc_across_runs"][method]["deletion"]["dqn_probability"]
+        assert spread["min"] <= spread["mean_of_runs"] <= spread["max"] and spread["runs"] == 2
+        assert spread["mean_of_runs"] == pytest.approx(np.mean([x["mean"] for x in runs_means]))
     table = (tmp_path / "auc.md").read_text()
     assert all(f"| {m} |" in table for m in METHODS) and "Wilcoxon" in table and "Sanity check" in table
+    assert "episodes per run" in table and "across runs" in table and "mean abs rho" in table
     for png in ("deletion.png", "insertion.png", "a/examples.png", "a/sanity.png"):
         image = imageio.imread(tmp_path / png)
         assert image.shape[0] > 100 and np.std(image) > 0
@@ -53,7 +62,12 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
 BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", "explain.methods"),
        ("explain.methods=[random]", "must include 'attention'"), ("explain.temperature=0", "explain.temperature"),
        ("explain.states=700", "explain.states"), ("explain.sanity.epochs=0", "explain.sanity.epochs"),
-       ("runs.semantic.dqn=missing.pt", "runs.semantic.dqn"),
+       ("explain.sanity.frames=700", "explain.sanity.frames"),
+       ("explain.sanity.milestones=[22,15]", "explain.sanity.milestones"),
+       ("explain.sanity.milestones=[15,30]", "explain.sanity.milestones"),
+       ("explain.perturbation_blur_sigma=0", "explain.perturbation_blur_sigma"),
+       ("distill.lr=0", "distill.lr"), ("distill.val_fraction=1", "distill.val_fraction"),
+       ("runs.seed1.dqn=missing.pt", "runs.seed1.dqn"),
        ("+runs.other.dqn=checkpoints/dqn_rgb.pt", "runs.other.branch is missing"),
        ("+runs.other={dqn: checkpoints/dqn_rgb.pt, branch: checkpoints/attention_rgb.pt}", "share one input type")]  # fmt: skip
 
@@ -62,3 +76,9 @@ BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", 
 def test_bad_explain_configs_fail_fast(compose_config, override, key):
     with pytest.raises(ConfigError, match=key):
         validate(compose_config("explain", [override]))
+
+
+def test_default_runs_are_the_three_semantic_seeds(compose_config):
+    cfg = compose_config("explain", [])
+    assert list(cfg.runs) == ["seed0", "seed1", "seed2"]
+    validate(cfg)

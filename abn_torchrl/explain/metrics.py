@@ -1,14 +1,18 @@
 """Deletion and insertion (Petsiuk et al., 2018, RISE): causal curves and their areas.
 
-Pixels (all channels of a location together) are ranked by saliency, highest first, ties by
-position. *Deletion* moves ``step`` pixels per step from the image to the substrate (zeros by
-default); *insertion* moves them from a blurred image (Gaussian, ``sigma`` 5 px by default) to the
-image. A faithful map makes deletion fall fast (low AUC) and insertion rise fast (high AUC).
+Pixels (all channels of a location together) are ranked by saliency, highest first; ties (the
+flat, ReLU-zeroed regions of a Grad-CAM map, a constant map) are broken in a random order that is
+fixed by ``seed`` (one permutation of the pixel positions, the same for every image), not by raster
+position, which would delete the top rows first. *Deletion* moves ``step`` pixels per step from
+the image to the substrate (zeros by default); *insertion* moves them from a blurred image
+(Gaussian, ``sigma`` 5 px by default) to the image. A faithful map makes deletion fall fast (low
+AUC) and insertion rise fast (high AUC).
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Callable
 
 import torch
@@ -29,7 +33,7 @@ def _check(images: torch.Tensor, saliency: torch.Tensor, mode: str, step: int, s
         raise ValueError("saliency has NaN or infinite values")
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
-    if isinstance(step, bool) or not isinstance(step, int) or step <= 0:
+    if isinstance(step, bool) or not isinstance(step, numbers.Integral) or step <= 0:
         raise ValueError(f"step must be a positive number of pixels, got {step!r}")
     if substrate is not None and substrate.shape != images.shape:
         raise ValueError(f"substrate must have the images' shape {tuple(images.shape)}, got {tuple(substrate.shape)}")
@@ -42,6 +46,8 @@ def causal_curve(
     mode: str,
     step: int,
     substrate: torch.Tensor | None = None,
+    *,
+    seed: int = 0,
 ) -> torch.Tensor:
     """Scores along deletion or insertion, with a point at 0 % and at 100 % of the pixels moved.
 
@@ -55,17 +61,20 @@ def causal_curve(
             each moving at most ``step``, so the points sit at fractions ``i / n_steps``).
         substrate: where pixels go (deletion) or come from (insertion); default zeros for deletion
             and a Gaussian blur of the images for insertion.
+        seed: of the random order that breaks ties between equally salient pixels.
 
     Returns:
         (N, n_steps + 1) scores (or (N, n_steps + 1, K)), ``n_steps = ceil(H * W / step)``.
     """
     _check(images, saliency, mode, step, substrate)
     n, c, h, w = images.shape
-    pixels = h * w
+    pixels, step = h * w, int(step)
     if substrate is None:
         substrate = torch.zeros_like(images) if mode == "deletion" else gaussian_blur(images, INSERTION_BLUR_SIGMA)
     start, finish = (images, substrate) if mode == "deletion" else (substrate, images)
-    order = torch.argsort(saliency.reshape(n, pixels), dim=1, descending=True, stable=True)
+    shuffle = torch.randperm(pixels, generator=torch.Generator().manual_seed(seed)).to(saliency.device)
+    shuffled = torch.argsort(saliency.reshape(n, pixels)[:, shuffle], dim=1, descending=True, stable=True)
+    order = shuffle[shuffled]
     rank = torch.empty_like(order).scatter_(1, order, torch.arange(pixels).expand(n, -1))
     start, finish = start.reshape(n, c, pixels), finish.reshape(n, c, pixels)
     scores = []

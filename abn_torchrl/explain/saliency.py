@@ -26,18 +26,32 @@ METHODS = ("attention", "attention_action", "visual_backprop", "grad_cam", "smoo
 NEEDS_BRANCH = ("attention", "attention_action")
 
 
+def _kernel(sigma: float, radius: int, like: torch.Tensor) -> torch.Tensor:
+    x = torch.arange(-radius, radius + 1, dtype=like.dtype, device=like.device)
+    kernel = torch.exp(-0.5 * (x / sigma) ** 2)
+    return kernel / kernel.sum()
+
+
 def gaussian_blur(images: torch.Tensor, sigma: float) -> torch.Tensor:
-    """Separable Gaussian blur of (N, C, H, W) images with reflect padding (``sigma`` in pixels)."""
+    """Separable Gaussian blur of (N, C, H, W) images with reflect padding (``sigma`` in pixels).
+
+    The kernel reaches ``ceil(3 * sigma)`` pixels each side; on an image too small for that
+    (reflect padding needs fewer pixels of padding than the side has), it is cut to ``side - 1``
+    pixels and renormalised."""
     if sigma <= 0:
         return images
-    radius = max(1, math.ceil(3 * sigma))
-    x = torch.arange(-radius, radius + 1, dtype=images.dtype, device=images.device)
-    kernel = torch.exp(-0.5 * (x / sigma) ** 2)
-    kernel = kernel / kernel.sum()
-    c = images.shape[1]
-    out = F.pad(images, (radius, radius, radius, radius), mode="reflect")
-    out = F.conv2d(out, kernel.view(1, 1, 1, -1).expand(c, 1, 1, -1), groups=c)
-    return F.conv2d(out, kernel.view(1, 1, -1, 1).expand(c, 1, -1, 1), groups=c)
+    if images.dim() != 4:
+        raise ValueError(f"images must be (N, C, H, W), got shape {tuple(images.shape)}")
+    c, h, w = images.shape[1:]
+    radius_h, radius_w = (min(max(1, math.ceil(3 * sigma)), side - 1) for side in (h, w))
+    out = images
+    if radius_w > 0:
+        out = F.pad(out, (radius_w, radius_w, 0, 0), mode="reflect")
+        out = F.conv2d(out, _kernel(sigma, radius_w, images).view(1, 1, 1, -1).expand(c, 1, 1, -1), groups=c)
+    if radius_h > 0:
+        out = F.pad(out, (0, 0, radius_h, radius_h), mode="reflect")
+        out = F.conv2d(out, _kernel(sigma, radius_h, images).view(1, 1, -1, 1).expand(c, 1, -1, 1), groups=c)
+    return out
 
 
 def greedy_action(dqn: NavQNetwork, images: torch.Tensor, subgoals: torch.Tensor) -> torch.Tensor:
@@ -99,13 +113,14 @@ def integrated_gradients_saliency(dqn: NavQNetwork, steps: int) -> SaliencyFn:
     return saliency
 
 
-def perturbation_saliency(dqn: NavQNetwork, sigma: float, stride: int) -> SaliencyFn:
-    """Greydanus et al. (2018) on Q-values: blend a Gaussian patch (``sigma`` px) of the blurred image
-    into the image at every ``stride``-th pixel, score ``0.5 * ||Q(I) - Q(I')||^2``, upsample."""
+def perturbation_saliency(dqn: NavQNetwork, sigma: float, stride: int, blur_sigma: float = 3.0) -> SaliencyFn:
+    """Greydanus et al. (2018) on Q-values: blend a Gaussian patch (mask ``sigma`` px, theirs 5) of
+    the image blurred with ``blur_sigma`` px (theirs 3) into the image at every ``stride``-th pixel,
+    score ``0.5 * ||Q(I) - Q(I')||^2``, upsample."""
 
     def saliency(images: torch.Tensor, subgoals: torch.Tensor) -> torch.Tensor:
         n, _, h, w = images.shape
-        blurred = gaussian_blur(images, sigma)
+        blurred = gaussian_blur(images, blur_sigma)
         ys, xs = torch.arange(0, h, stride), torch.arange(0, w, stride)
         grid_y, grid_x = torch.meshgrid(ys, xs, indexing="ij")
         rows, cols = torch.arange(h, dtype=images.dtype), torch.arange(w, dtype=images.dtype)
@@ -137,7 +152,8 @@ def random_saliency(seed: int) -> SaliencyFn:
 
 def make_saliency(name: str, dqn: NavQNetwork, branch: AttentionBranch | None = None, *, seed: int = 0,
                   smoothgrad_samples: int = 16, smoothgrad_noise: float = 0.15, ig_steps: int = 32,
-                  perturbation_sigma: float = 5.0, perturbation_stride: int = 4) -> SaliencyFn:  # fmt: skip
+                  perturbation_sigma: float = 5.0, perturbation_stride: int = 4,
+                  perturbation_blur_sigma: float = 3.0) -> SaliencyFn:  # fmt: skip
     """The saliency method ``name`` (one of :data:`METHODS`) for the frozen ``dqn`` (and ``branch``)."""
     if name not in METHODS:
         raise ValueError(f"saliency method must be one of {METHODS}, got {name!r}")
@@ -151,7 +167,9 @@ def make_saliency(name: str, dqn: NavQNetwork, branch: AttentionBranch | None = 
         "grad_cam": lambda: grad_cam_saliency(dqn),
         "smoothgrad": lambda: smoothgrad_saliency(dqn, smoothgrad_samples, smoothgrad_noise),
         "integrated_gradients": lambda: integrated_gradients_saliency(dqn, ig_steps),
-        "perturbation": lambda: perturbation_saliency(dqn, perturbation_sigma, perturbation_stride),
+        "perturbation": lambda: perturbation_saliency(
+            dqn, perturbation_sigma, perturbation_stride, perturbation_blur_sigma
+        ),
         "random": lambda: random_saliency(seed),
     }
     return builders[name]()

@@ -9,10 +9,11 @@ examples: 6                # states in the grid of example maps
 smoothgrad_samples: 16
 smoothgrad_noise: 0.15     # noise std in image units (inputs are in [0, 1])
 ig_steps: 32
-perturbation_sigma: 5.0    # Greydanus et al.: Gaussian patch of sigma 5 px ...
+perturbation_sigma: 5.0    # Greydanus et al.: a Gaussian mask of sigma 5 px ...
+perturbation_blur_sigma: 3.0  # ... blends in the image blurred with sigma 3 px ...
 perturbation_stride: 4     # ... centred every 4 px
 sanity:
   states: 200              # held-out states whose maps are compared with the randomised model's
-  frames: 5000             # states to retrain a branch on the DQN with a randomised trunk
-  epochs: 30
-  milestones: [15, 22]
+  frames: 5000             # states to retrain a branch on the DQN with a randomised trunk (at most 500 or a multiple of 500)
+  epochs: 30               # with distill's optimiser settings
+  milestones: [15, 22]     # lr / 10 at these epochs (increasing, below epochs)

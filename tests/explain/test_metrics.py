@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 
@@ -65,6 +66,44 @@ def test_several_scores_at_once_give_one_curve_each(toy):
                           "deletion", 32)  # fmt: skip
     assert curves.shape == (8, 9, 2)
     assert torch.allclose(auc(curves)[:, 0] + auc(curves)[:, 1], torch.ones(8))
+
+
+def deletion_order(saliency: torch.Tensor, **kwargs) -> torch.Tensor:
+    """The step at which each pixel of a (1, H, W) map is deleted (step 1: one pixel per step)."""
+    h, w = saliency.shape[-2:]
+    images = torch.ones(1, 1, h, w)
+    curves = causal_curve(lambda x: x.reshape(len(x), -1), images, saliency, "deletion", 1, **kwargs)
+    return (curves[0] == 0).float().argmax(0)  # (H * W,) the first step at which the pixel is zero
+
+
+def test_ties_are_broken_in_a_seeded_random_order_not_by_raster_position():
+    flat = torch.zeros(1, 8, 8)
+    order = deletion_order(flat)
+    assert sorted(order.tolist()) == list(range(1, 65))  # one pixel per step
+    assert not torch.equal(order, torch.arange(1, 65))  # not the top rows first
+    assert order[:8].float().mean() > 8  # the top row is spread over the steps
+    assert torch.equal(order, deletion_order(flat, seed=0)) and torch.equal(order, deletion_order(flat))
+    assert not torch.equal(order, deletion_order(flat, seed=1))
+    ranked = torch.zeros(1, 8, 8)
+    ranked[0, 7, 7] = 1.0  # a salient pixel still goes first, whatever the seed
+    assert deletion_order(ranked, seed=3)[63] == 1
+
+
+def test_numpy_integer_steps_are_accepted_and_bools_refused(toy):
+    images, oracle, _ = toy
+    expected = causal_curve(region_score, images, oracle, "deletion", 16)
+    assert torch.equal(causal_curve(region_score, images, oracle, "deletion", np.int64(16)), expected)
+    with pytest.raises(ValueError, match="step must be a positive"):
+        causal_curve(region_score, images, oracle, "deletion", True)
+    with pytest.raises(ValueError, match="step must be a positive"):
+        causal_curve(region_score, images, oracle, "deletion", 16.0)
+
+
+def test_insertion_works_on_images_smaller_than_the_blur_kernel():
+    images = torch.rand(2, 3, 6, 6)
+    curves = causal_curve(lambda x: x.mean(dim=(1, 2, 3)), images, torch.rand(2, 6, 6), "insertion", 4)
+    assert curves.shape == (2, 10) and torch.isfinite(curves).all()
+    torch.testing.assert_close(curves[:, -1], images.mean(dim=(1, 2, 3)))
 
 
 def test_auc_of_a_constant_curve_is_that_constant():

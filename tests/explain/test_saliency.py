@@ -51,6 +51,54 @@ def test_gradient_methods_explain_the_greedy_action(model):
     torch.testing.assert_close(smooth, by_hand, rtol=1e-3, atol=1e-6)
 
 
+def grad_cam_by_hand(dqn, images, subgoals, action):
+    """Grad-CAM written out: the head conv's output A, the gradient of Q[action] with respect to it,
+    weights = spatial mean of the gradient, ReLU(sum_k w_k A_k), bilinear upsampling."""
+    features = dqn.features(images.clone().requires_grad_(True), subgoals)  # the DQN's weights may be frozen
+    activation = dqn.head[0](features)
+    q = dqn.head[1:](activation)
+    grads = torch.autograd.grad(q.gather(1, action[:, None]).sum(), activation)[0]
+    cam = torch.relu((grads.mean(dim=(2, 3), keepdim=True) * activation).sum(1, keepdim=True))
+    return torch.nn.functional.interpolate(cam.detach(), size=images.shape[-2:], mode="bilinear")[:, 0]
+
+
+def test_grad_cam_explains_the_greedy_action(model):
+    dqn, _, images, subgoals = model
+    greedy = dqn(images, subgoals).argmax(-1)
+    maps = make_saliency("grad_cam", dqn)(images, subgoals)
+    torch.testing.assert_close(maps, grad_cam_by_hand(dqn, images, subgoals, greedy), rtol=1e-4, atol=1e-6)
+    other = grad_cam_by_hand(dqn, images, subgoals, (greedy + 1) % 3)
+    assert not torch.allclose(maps, other, rtol=1e-3, atol=1e-6)
+
+
+def test_integrated_gradients_explain_the_greedy_action(model):
+    from captum.attr import IntegratedGradients
+
+    dqn, _, images, subgoals = model
+    greedy = dqn(images, subgoals).argmax(-1)
+    maps = make_saliency("integrated_gradients", dqn, ig_steps=8)(images, subgoals)
+
+    def by_target(target):
+        attributions = IntegratedGradients(dqn).attribute(images, baselines=torch.zeros_like(images), target=target,
+                                                           n_steps=8, additional_forward_args=(subgoals,))  # fmt: skip
+        return attributions.detach().abs().sum(1)
+
+    torch.testing.assert_close(maps, by_target(greedy), rtol=1e-4, atol=1e-7)
+    for shift in (1, 2):
+        assert not torch.allclose(maps, by_target((greedy + shift) % 3), rtol=1e-3, atol=1e-7)
+
+
+def test_perturbation_blurs_the_image_with_its_own_sigma(model):
+    """Greydanus et al.: a mask of sigma 5 blends in the image blurred with sigma 3; a constant
+    image is unchanged by any blur, so its map is zero, and the blur sigma changes the map."""
+    dqn, _, images, subgoals = model
+    flat = torch.full_like(images[:2], 0.4)
+    assert make_saliency("perturbation", dqn, perturbation_stride=8)(flat, subgoals[:2]).abs().max() < 1e-10
+    a = make_saliency("perturbation", dqn, perturbation_stride=8, perturbation_blur_sigma=3.0)(images, subgoals)
+    b = make_saliency("perturbation", dqn, perturbation_stride=8, perturbation_blur_sigma=1.0)(images, subgoals)
+    assert not torch.allclose(a, b)
+
+
 def test_blur_keeps_constant_images_and_smooths_edges():
     flat = torch.full((1, 2, 9, 9), 0.7)
     assert torch.allclose(gaussian_blur(flat, 2.0), flat)
@@ -58,6 +106,12 @@ def test_blur_keeps_constant_images_and_smooths_edges():
     edge[..., 4:] = 1
     blurred = gaussian_blur(edge, 1.5)
     assert 0 < blurred[0, 0, 4, 3] < 1 and blurred.shape == edge.shape
+    tiny = torch.rand(1, 2, 3, 5)  # smaller than the kernel (radius 15 for sigma 5): the kernel is cut
+    small = gaussian_blur(tiny, 5.0)
+    assert small.shape == tiny.shape and torch.isfinite(small).all()
+    torch.testing.assert_close(small.mean(), tiny.mean(), rtol=0.2, atol=0)
+    pixel = torch.rand(1, 1, 1, 1)
+    assert torch.equal(gaussian_blur(pixel, 5.0), pixel)
 
 
 def test_unknown_methods_and_missing_branch_are_clear_errors(model):

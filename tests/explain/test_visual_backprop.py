@@ -37,6 +37,24 @@ def test_matches_a_map_computed_by_hand():
     np.testing.assert_allclose(got, expected, rtol=1e-5, atol=1e-6)
 
 
+def test_matches_by_hand_with_padding_and_output_padding():
+    """The real DQN's first layer: 64 -> 32 with kernel 5, stride 2, padding 2, whose transposed
+    convolution gives 63 and needs an output padding of 1; then a 3 x 3 stride-2 layer, 32 -> 16."""
+    torch.manual_seed(1)
+    net = nn.Sequential(nn.Conv2d(2, 3, 5, stride=2, padding=2), nn.ReLU(), nn.Conv2d(3, 4, 3, stride=2, padding=1),
+                        nn.ReLU())  # fmt: skip
+    image = torch.rand(2, 2, 64, 64)
+    first = torch.relu(net[0](image))
+    second = torch.relu(net[2](first))
+    assert first.shape[-1] == 32 and second.shape[-1] == 16
+    assert (32 - 1) * 2 - 2 * 2 + 5 == 63 and (16 - 1) * 2 - 2 * 1 + 3 == 31  # both need output padding 1
+    got = VisualBackProp(net)(image).numpy()
+    for n in range(2):
+        a1, a2 = first[n].mean(0).detach().numpy(), second[n].mean(0).detach().numpy()
+        mask = box_upscale(box_upscale(a2, 3, 2, 1, 32) * a1, 5, 2, 2, 64)
+        np.testing.assert_allclose(got[n], (mask - mask.min()) / (mask.max() - mask.min()), rtol=1e-5, atol=1e-6)
+
+
 def test_navigation_dqn_maps_use_the_trunk_and_head_convolutions():
     net = NavQNetwork(in_channels=3, channels=(8, 16, 16), hidden=32, image_size=32).eval()
     layers = conv_relu_pairs(net)
