@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -25,3 +25,12 @@ def require_choices(values: Iterable[Any], allowed: Iterable[Any], key: str) -> 
     if unknown or not values:
         raise ConfigError(f"{key}: unknown or empty {unknown or values}; choose from {allowed}")
     return values
+
+
+def require_disjoint_seeds(key: str, seeds: range, taken: Mapping[str, range]) -> None:
+    """Episode seeds ``seeds`` (of config key ``key``) must not overlap any range in ``taken``
+    (``{what uses it: its seeds}``): held-out episodes stay held out."""
+    for what, other in taken.items():
+        if seeds.start < other.stop and other.start < seeds.stop:
+            raise ConfigError(f"{key}: episode seeds [{seeds.start}, {seeds.stop}) overlap the seeds of {what} "
+                              f"[{other.start}, {other.stop}); choose {key} outside that range")  # fmt: skip

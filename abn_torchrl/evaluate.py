@@ -23,14 +23,14 @@ from tqdm import tqdm
 
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, write_text_atomic
-from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, run_trial, summarize
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
 from abn_torchrl.scene import save_topdown
 from abn_torchrl.train_dqn import load_dqn
-from abn_torchrl.train_segnet import load_segnet
+from abn_torchrl.train_segnet import load_segnet, load_segnet_view_seeds
 
 INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation"}
 # what the network was trained to read: an evaluation may not change these
@@ -189,28 +189,48 @@ def validate(cfg: DictConfig) -> None:
     if cfg.seed < 0:
         raise ConfigError(f"seed must be non-negative, got {cfg.seed}")
     columns = require_choices(columns_of(cfg), COLUMNS, "columns (or env.appearance)")
-    if "real" in columns and cfg.real_proxy.env.appearance == "sim":
-        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
-    envs = []
+    agents = {}
     for path in checkpoints_of(cfg):
         try:
-            envs.append(load_dqn(path)[1].env)
+            train_cfg = load_dqn(path)[1]
         except CheckpointError as err:
             raise ConfigError(f"checkpoint: {err}") from None
-        split_env_config(OmegaConf.merge(envs[-1], env_overrides(cfg)))
-        if "real" in columns:
-            split_env_config(OmegaConf.merge(envs[-1], env_overrides(cfg), cfg.real_proxy.env))
-    semantic = [(path, env) for path, env in zip(checkpoints_of(cfg), envs, strict=True) if env.input == "semantic"]
-    if "real" in columns and semantic:
-        try:
-            _, size = load_segnet(cfg.real_proxy.segnet)
-        except CheckpointError as err:
-            raise ConfigError(f"real_proxy.segnet: {err}") from None
-        for path, env in semantic:
-            if env.image_size != size:
-                raise ConfigError(
-                    f"real_proxy.segnet was trained on {size} px images; {path} reads {env.image_size} px"
-                )
+        agents[path] = OmegaConf.merge(train_cfg.env, env_overrides(cfg))
+        split_env_config(agents[path])
+        require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), training_seeds(train_cfg, path))
+    if "real" in columns:
+        segnet_seeds = validate_real_proxy(cfg.real_proxy, agents)
+        require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), segnet_seeds)
+
+
+def training_seeds(train_cfg: DictConfig, path: str | Path) -> dict[str, range]:
+    """The episode seeds a DQN checkpoint's run trained on and picked its best agent on (its stored config):
+    training episodes stay below ``eval_seed`` (``train_dqn.validate``), then come its evaluation episodes."""
+    return {f"the training run of {path} (below its eval_seed + train.eval_episodes)":
+            range(0, train_cfg.eval_seed + train_cfg.train.eval_episodes)}  # fmt: skip
+
+
+def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]) -> dict[str, range]:
+    """The real-proxy checks of every app that runs agents there (evaluate, real_demo, pipeline):
+    a held-out appearance, an env config each agent (``{name: its env config}``) runs under, and for the
+    semantic agents a loadable ``real_proxy.segnet`` trained on images of their size. Returns the episode
+    seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
+    if real_proxy.env.appearance == "sim":
+        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+    for env in agents.values():
+        split_env_config(OmegaConf.merge(env, real_proxy.env))
+    semantic = {name: env for name, env in agents.items() if env.input == "semantic"}
+    if not semantic:
+        return {}
+    try:
+        _, size = load_segnet(real_proxy.segnet)
+        views = load_segnet_view_seeds(real_proxy.segnet)
+    except CheckpointError as err:
+        raise ConfigError(f"real_proxy.segnet: {err}") from None
+    for name, env in semantic.items():
+        if env.image_size != size:
+            raise ConfigError(f"real_proxy.segnet was trained on {size} px images; {name} reads {env.image_size} px")
+    return {f"the views of real_proxy.segnet ({key})": seeds for key, seeds in views.items()}
 
 
 def checkpoints_of(cfg: DictConfig) -> list[str]:

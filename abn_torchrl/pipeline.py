@@ -28,13 +28,13 @@ from tqdm import tqdm
 
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
-from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import distill
 from abn_torchrl.distill import validate as validate_distill
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
-from abn_torchrl.evaluate import evaluate_checkpoint, write_navigation
+from abn_torchrl.evaluate import evaluate_checkpoint, training_seeds, validate_real_proxy, write_navigation
 from abn_torchrl.faithfulness import explain
 from abn_torchrl.faithfulness import validate_settings as validate_explain_settings
 from abn_torchrl.real_demo import real_demo
@@ -42,7 +42,7 @@ from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appe
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
 from abn_torchrl.train_dqn import train
 from abn_torchrl.train_dqn import validate as validate_training
-from abn_torchrl.train_segnet import load_segnet
+from abn_torchrl.train_segnet import data_env_config, view_seeds
 from abn_torchrl.train_segnet import run as train_segnet
 from abn_torchrl.train_segnet import validate as validate_segnet
 
@@ -57,20 +57,28 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError("tour.seeds must list at least one seed")
     if cfg.dqn_checkpoint is None:
         validate_training(cfg)
+        agent, train_cfg = "env", cfg
     else:
         try:
-            load_checkpoint(cfg.dqn_checkpoint, "dqn")
+            train_cfg = OmegaConf.create(load_checkpoint(cfg.dqn_checkpoint, "dqn")["config"])
         except CheckpointError as err:
             raise ConfigError(f"dqn_checkpoint: {err}") from None
+        agent = "dqn_checkpoint"
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     require_positive_int(cfg.evaluate.real_trials_in_table, "evaluate.real_trials_in_table")
-    if cfg.real_proxy.segnet is None:
+    if cfg.real_proxy.segnet is None:  # the quick SegNet trained in the run
         validate_segnet(segnet_config(cfg))
+        size = split_env_config(data_env_config(segnet_config(cfg)))[0].image_size
+        if train_cfg.env.input == "semantic" and train_cfg.env.image_size != size:
+            raise ConfigError(f"dqn_checkpoint reads {train_cfg.env.image_size} px images; the run's SegNet would "
+                              f"train on env.image_size ({size} px)")  # fmt: skip
+        segnet_seeds = {f"the run's SegNet views ({key})": seeds for key, seeds in view_seeds(cfg.segnet).items()}
     else:
-        try:
-            load_segnet(cfg.real_proxy.segnet)
-        except CheckpointError as err:
-            raise ConfigError(f"real_proxy.segnet: {err}") from None
+        segnet_seeds = validate_real_proxy(cfg.real_proxy, {agent: train_cfg.env})
+    e = cfg.evaluate
+    require_disjoint_seeds(
+        "evaluate.seed", range(e.seed, e.seed + e.trials), training_seeds(train_cfg, agent) | segnet_seeds
+    )
     validate_distill(cfg)
     validate_explain_settings(cfg)
 

@@ -15,10 +15,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, write_text_atomic
-from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import load_branch
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
+from abn_torchrl.evaluate import training_seeds, validate_real_proxy
 from abn_torchrl.explain.figures import save_rollout_gif
 from abn_torchrl.modules import MAP_VARIANTS, make_explained_policy
 from abn_torchrl.scene import available_layouts
@@ -45,7 +46,9 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"dqn_checkpoint: the demo feeds the SegNet's output to the DQN, so it needs a semantic "
                           f"agent, got input {train_cfg.env.input!r}")  # fmt: skip
     _load("attention_checkpoint", load_branch, cfg.attention_checkpoint, dqn)
-    _load("real_proxy.segnet", load_segnet, cfg.real_proxy.segnet)
+    segnet_seeds = validate_real_proxy(cfg.real_proxy, {cfg.dqn_checkpoint: train_cfg.env})
+    seeds = range(cfg.seed, cfg.seed + len(cfg.layouts))  # layout i runs episode seed + i
+    require_disjoint_seeds("seed", seeds, training_seeds(train_cfg, cfg.dqn_checkpoint) | segnet_seeds)
 
 
 def real_demo(cfg: DictConfig, run_dir: Path) -> dict:

@@ -70,15 +70,23 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"segnet.augment.contrast_range must be [low, high] with 0 < low <= high, got {[low, high]}")
     if a.noise_std < 0:
         raise ConfigError(f"segnet.augment.noise_std must be non-negative, got {a.noise_std!r}")
-    ranges = {"segnet.train_seed": (s.train_seed, s.train_images), "segnet.val_seed": (s.val_seed, s.val_images)}
-    for key, (start, _) in ranges.items():
-        if start < FIRST_SEGNET_SEED:
-            raise ConfigError(f"{key} ({start}) must be at least {FIRST_SEGNET_SEED}: lower episode seeds belong to "
-                              "DQN training and the navigation trials")  # fmt: skip
-    (a0, n0), (a1, n1) = ranges.values()
-    if a0 < a1 + n1 and a1 < a0 + n0:  # each episode gives at least one image: seeds stay in [seed, seed + images)
-        raise ConfigError(f"segnet.train_seed and segnet.val_seed ranges overlap: [{a0}, {a0 + n0}) and "
-                          f"[{a1}, {a1 + n1}); the held-out views must come from other episodes")  # fmt: skip
+    ranges = view_seeds(s)
+    for key, seeds in ranges.items():
+        if seeds.start < FIRST_SEGNET_SEED:
+            raise ConfigError(f"{key} ({seeds.start}) must be at least {FIRST_SEGNET_SEED}: lower episode seeds belong "
+                              "to DQN training and the navigation trials")  # fmt: skip
+    train_seeds, val_seeds = ranges.values()
+    if train_seeds.start < val_seeds.stop and val_seeds.start < train_seeds.stop:
+        raise ConfigError(f"segnet.train_seed and segnet.val_seed ranges overlap: [{train_seeds.start}, "
+                          f"{train_seeds.stop}) and [{val_seeds.start}, {val_seeds.stop}); the held-out views must "
+                          "come from other episodes")  # fmt: skip
+
+
+def view_seeds(s: DictConfig | dict) -> dict[str, range]:
+    """The episode seeds the SegNet's training and held-out views come from, given its ``segnet`` config:
+    each episode gives at least one image, so they stay in ``[seed, seed + images)``."""
+    return {"segnet.train_seed": range(s["train_seed"], s["train_seed"] + s["train_images"]),
+            "segnet.val_seed": range(s["val_seed"], s["val_seed"] + s["val_images"])}  # fmt: skip
 
 
 def data_env_config(cfg: DictConfig) -> dict:
@@ -212,6 +220,12 @@ def load_segnet(path: str | Path) -> tuple[SegNet, int]:
     )
     load_state(net, state["state"], "SegNet", path)
     return net.eval(), state["image_size"]
+
+
+def load_segnet_view_seeds(path: str | Path) -> dict[str, range]:
+    """:func:`view_seeds` of the SegNet checkpoint at ``path`` (empty for a checkpoint without its config)."""
+    config = load_checkpoint(path, "segnet").get("config") or {}
+    return view_seeds(config["segnet"]) if "segnet" in config else {}
 
 
 def save_prediction_grid(filename: Path, net: SegNet, sets: dict[str, tuple[torch.Tensor, torch.Tensor]], n: int):

@@ -88,11 +88,21 @@ def configured(*overrides: str):
         ("real_proxy.segnet=nothing.pt", "real_proxy.segnet: checkpoint nothing.pt does not exist"),
         ("real_proxy.env.appearance=sim", "real_proxy.env.appearance must be a held-out appearance"),
         ("real_trials_in_table=0", "real_trials_in_table must be a positive integer"),
+        ("seed=0", "seed: episode seeds [0, 50) overlap the seeds of the training run of"),
+        ("seed=999990", "seed: episode seeds [999990, 1000040) overlap the seeds of the training run of"),  # its evals
     ],
 )
 def test_bad_values_are_refused_before_any_trial(tiny_dqn_run, override, message):
     with pytest.raises(ConfigError, match=re.escape(message)):
         validate(configured(f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}", override))
+
+
+def test_trials_on_the_segnet_views_are_refused(tiny_dqn_run, tiny_segnet):
+    checkpoint = f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}"
+    message = "seed: episode seeds [3999999, 4000009) overlap the seeds of the views of real_proxy.segnet "
+    with pytest.raises(ConfigError, match=re.escape(message + "(segnet.train_seed) [4000000, 4000012)")):
+        validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999999", "trials=10"))
+    validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"))  # just below
 
 
 @pytest.mark.parametrize(("overrides", "columns"), [([], ["sim", "real"]), (["env.appearance=real"], ["real"]),

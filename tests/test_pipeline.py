@@ -13,8 +13,14 @@ def test_presets_are_valid(compose_config, preset):
     validate(compose_config("pipeline", [f"preset={preset}"]))
 
 
-@pytest.mark.parametrize(("override", "key"), [("explain.step=0", "explain.step"), ("distill.lr=-1", "distill.lr"),
-                                               ("tour.seeds=[]", "tour.seeds")])  # fmt: skip
+@pytest.mark.parametrize(("override", "key"), [
+    ("explain.step=0", "explain.step"), ("distill.lr=-1", "distill.lr"), ("tour.seeds=[]", "tour.seeds"),
+    ("evaluate.seed=0", r"evaluate\.seed: episode seeds \[0, "),
+    ("evaluate.seed=4000000", "the run's SegNet views"),
+    ("real_proxy.segnet=checkpoints/segnet.pt", "the views of real_proxy"),
+    ("real_proxy.env.appearance=sim", "real_proxy.env.appearance"),
+])  # fmt: skip
 def test_a_bad_value_of_any_stage_fails_before_the_first(compose_config, override, key):
+    overrides = [override, "evaluate.seed=4000100"] if override.startswith("real_proxy.segnet") else [override]
     with pytest.raises(ConfigError, match=key):
-        validate(compose_config("pipeline", [override]))
+        validate(compose_config("pipeline", overrides))

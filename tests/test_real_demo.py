@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
+from abn_torchrl.checkpoint import save_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.explain.figures import save_rollout_gif
+from abn_torchrl.modules import SegNet
 from abn_torchrl.real_demo import validate
 from abn_torchrl.scene import load_layout
 
@@ -46,8 +48,19 @@ def test_the_committed_agents_pass_the_checks():
         ("real_proxy.segnet=checkpoints/dqn_semantic.pt", "real_proxy.segnet"),
         ("layouts=[attic]", "layouts"),
         ("max_steps=0", "max_steps"),
+        ("real_proxy.env.appearance=sim", "real_proxy.env.appearance must be a held-out appearance"),
+        ("seed=0", r"seed: episode seeds \[0, 3\) overlap the seeds of the training run of checkpoints/dqn_semantic"),
+        ("seed=4099999", r"seed: .* overlap the seeds of the views of real_proxy\.segnet \(segnet\.val_seed\)"),
     ],
 )
 def test_bad_values_are_refused_naming_the_key(override, message):
     with pytest.raises(ConfigError, match=message):
         validate(compose_demo(override))
+
+
+def test_a_segnet_for_another_image_size_is_refused(tmp_path):
+    net = SegNet(n_classes=3, channels=(4, 8), convs_per_stage=1)
+    state = {"kind": "segnet", "state": net.state_dict(), "n_classes": 3, "channels": [4, 8], "convs_per_stage": 1}
+    segnet = save_checkpoint(tmp_path / "segnet.pt", state | {"image_size": 32})
+    with pytest.raises(ConfigError, match="real_proxy.segnet was trained on 32 px images; .* reads 64 px"):
+        validate(compose_demo(f"real_proxy.segnet={segnet}"))

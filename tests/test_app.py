@@ -1,0 +1,25 @@
+"""run_app: a bad config found by validate or by the work itself ends the app with one line, no traceback."""
+
+from __future__ import annotations
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.hydra_config import HydraConfig
+
+from abn_torchrl.app import run_app
+from abn_torchrl.config import CONF_DIR, ConfigError
+
+
+def fail(_cfg, *_):
+    raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+
+
+@pytest.mark.parametrize("where", ["validate", "work"])
+def test_a_config_error_is_one_line_wherever_it_is_found(where, tmp_path):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="real_demo", overrides=[f"hydra.runtime.output_dir={tmp_path}"],
+                      return_hydra_config=True)  # fmt: skip
+    HydraConfig.instance().set_config(cfg)
+    validate, work = (fail, lambda *_: None) if where == "validate" else (lambda _: None, fail)
+    with pytest.raises(SystemExit, match=r"^config error: real_proxy\.env\.appearance must be a held-out"):
+        run_app(cfg, validate, work)
