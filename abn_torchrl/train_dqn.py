@@ -97,12 +97,14 @@ def validate(cfg: DictConfig) -> None:
 
 
 def validate_ray(t: DictConfig) -> None:
-    """``train.ray``: every collector actor must fit on a Ray started here, or it would wait forever."""
+    """``train.ray``: every collector actor must fit on a Ray started here, or it would wait forever (on a
+    cluster, ``address``, the actors' CPUs must be free within ``start_timeout_s``: checked at start-up)."""
     if importlib.util.find_spec("ray") is None:
         raise ConfigError("train.collector=ray needs the ray package: pip install ray")
-    per_worker = t.ray.cpus_per_worker
-    if isinstance(per_worker, bool) or not isinstance(per_worker, int | float) or per_worker <= 0:
-        raise ConfigError(f"train.ray.cpus_per_worker must be positive, got {t.ray.cpus_per_worker!r}")
+    for key in ("cpus_per_worker", "start_timeout_s"):
+        value = t.ray[key]
+        if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
+            raise ConfigError(f"train.ray.{key} must be positive, got {value!r}")
     if t.ray.address is None:
         cpus = require_positive_int(t.ray.num_cpus if t.ray.num_cpus is not None else os.cpu_count(),
                                     "train.ray.num_cpus")  # fmt: skip

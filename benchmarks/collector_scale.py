@@ -58,7 +58,8 @@ def main() -> None:
     policy = TensorDictSequential(actor, EGreedyModule(actor.spec, eps_init=0.5, eps_end=0.5))
     env_fn = partial(make_training_env, OmegaConf.to_container(cfg.env), 1)
     seeds = [{"seed": i} for i in range(args.workers)]
-    ray_cfg = {"address": args.address, "num_cpus": args.workers, "cpus_per_worker": 1, "runtime_env": None}
+    ray_cfg = {"address": args.address, "num_cpus": args.workers, "cpus_per_worker": 1, "runtime_env": None,
+               "start_timeout_s": 300}  # fmt: skip
     total = args.frames * (args.repeats + 1) * 2
     collectors, batches = {}, {}
     for kind in ("multisync", "ray"):

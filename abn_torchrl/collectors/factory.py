@@ -3,7 +3,9 @@
 - ``multisync``: torchrl's ``Collector`` in this process (one worker) or ``MultiSyncCollector`` with one
   spawned process, hence one SAPIEN scene, per worker.
 - ``ray``: torchrl's ``RayCollector`` with one remote ``Collector`` per worker, each a Ray actor that
-  builds its own env and SAPIEN scene, on a local Ray instance or a cluster (``docs/scale.md``).
+  builds its own env and SAPIEN scene, on a local Ray instance or a cluster (``docs/scale.md``). The
+  actors' CPUs are reserved first, as one Ray placement group, within ``start_timeout_s``: a cluster
+  too small for them is an error, not a wait without end.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from typing import Any
 
 from tensordict import TensorDictBase
 from torchrl.collectors import BaseCollector, Collector, MultiSyncCollector
+from torchrl.collectors.distributed import RayCollector
 
 COLLECTORS = ("multisync", "ray")
 
@@ -46,23 +49,7 @@ def make_collector(
     """A synchronous collector of ``frames_per_batch`` frames over ``len(worker_kwargs)`` workers; worker i
     builds its env with ``env_fn(**worker_kwargs[i])``."""
     if kind == "ray":
-        from torchrl.collectors.distributed import RayCollector
-
-        collector = RayCollector(
-            [env_fn] * len(worker_kwargs),
-            policy,
-            collector_class=Collector,
-            collector_kwargs=[
-                {"create_env_kwargs": kw, "auto_register_policy_transforms": False} for kw in worker_kwargs
-            ],  # fmt: skip
-            remote_configs={"num_cpus": ray_cfg["cpus_per_worker"]},
-            ray_init_config=ray_init_config(ray_cfg),
-            frames_per_batch=frames_per_batch,
-            total_frames=total_frames,
-            sync=True,
-        )
-        collector.update_policy_weights_()  # the first sync; later ones ship the weights and epsilon
-        return collector
+        return ReservedRayCollector.start(env_fn, policy, worker_kwargs, frames_per_batch, total_frames, ray_cfg)
     if len(worker_kwargs) == 1:
         return Collector(
             env_fn,
@@ -80,6 +67,101 @@ def make_collector(
         total_frames=total_frames,
         auto_register_policy_transforms=False,
     )
+
+
+class ReservedRayCollector(RayCollector):
+    """torchrl's ``RayCollector`` whose actors run in a placement group reserved before they start.
+
+    ``RayCollector`` itself waits for its actors without a bound: on a cluster with too few free CPUs
+    its construction never returns. :meth:`start` reserves one bundle of ``cpus_per_worker`` CPUs per
+    actor first and waits at most ``start_timeout_s`` for all of them; the actors are then placed in
+    those bundles, so they can start at once. :meth:`shutdown` frees the reservation (and the Ray
+    instance, if this process started it).
+    """
+
+    _group = None
+    _owns_ray = False
+
+    @classmethod
+    def start(
+        cls,
+        env_fn: Callable,
+        policy,
+        worker_kwargs: list[dict],
+        frames_per_batch: int,
+        total_frames: int,
+        ray_cfg: Mapping[str, Any],
+    ) -> ReservedRayCollector:
+        import ray
+        from ray.util.scheduling_strategies import PlacementGroupSchedulingStrategy
+
+        owns_ray = not ray.is_initialized()
+        if owns_ray:
+            ray.init(**ray_init_config(ray_cfg))
+        group = None
+        try:
+            group = reserve_ray_cpus(len(worker_kwargs), ray_cfg["cpus_per_worker"], ray_cfg["start_timeout_s"])
+            collector = cls(
+                [env_fn] * len(worker_kwargs),
+                policy,
+                collector_class=Collector,
+                collector_kwargs=[
+                    {"create_env_kwargs": kw, "auto_register_policy_transforms": False} for kw in worker_kwargs
+                ],  # fmt: skip
+                remote_configs=[
+                    {
+                        "num_cpus": ray_cfg["cpus_per_worker"],
+                        "scheduling_strategy": PlacementGroupSchedulingStrategy(group, placement_group_bundle_index=i),
+                    }
+                    for i in range(len(worker_kwargs))
+                ],  # fmt: skip
+                ray_init_config=ray_init_config(ray_cfg),
+                frames_per_batch=frames_per_batch,
+                total_frames=total_frames,
+                sync=True,
+            )
+            collector._group, collector._owns_ray = group, owns_ray
+            collector.update_policy_weights_()  # the first sync; later ones ship the weights and epsilon
+        except BaseException as err:
+            _release(group, owns_ray)
+            if isinstance(err, Exception) and not isinstance(err, CollectorError):
+                raise CollectorError(f"the Ray collector actors did not start: {type(err).__name__}: {err}") from err
+            raise
+        return collector
+
+    def shutdown(self, timeout: float | None = None, shutdown_ray: bool = False) -> None:
+        super().shutdown(timeout=timeout, shutdown_ray=False)
+        group, owns_ray, self._group, self._owns_ray = self._group, self._owns_ray, None, False
+        _release(group, owns_ray or shutdown_ray)
+
+
+def reserve_ray_cpus(workers: int, cpus_per_worker: float, timeout_s: float):
+    """A Ray placement group of ``workers`` bundles of ``cpus_per_worker`` CPUs (spread over the nodes
+    when it can), ready within ``timeout_s`` seconds, or a :class:`CollectorError` saying what is missing."""
+    import ray
+    from ray.util.placement_group import placement_group, remove_placement_group
+
+    group = placement_group([{"CPU": cpus_per_worker}] * workers, strategy="SPREAD")
+    ready, _ = ray.wait([group.ready()], timeout=timeout_s)
+    if not ready:
+        remove_placement_group(group)
+        total, free = ray.cluster_resources().get("CPU", 0), ray.available_resources().get("CPU", 0)
+        raise CollectorError(
+            f"Ray could not start {workers} collector actors x {cpus_per_worker:g} CPUs within {timeout_s:g} s "
+            f"(train.ray.start_timeout_s): the cluster has {total:g} CPUs, {free:g} free; lower train.num_workers or "
+            "train.ray.cpus_per_worker, add nodes, or wait longer"
+        )
+    return group
+
+
+def _release(group, shutdown_ray: bool) -> None:
+    import ray
+    from ray.util.placement_group import remove_placement_group
+
+    if group is not None and ray.is_initialized():
+        remove_placement_group(group)
+    if shutdown_ray and ray.is_initialized():
+        ray.shutdown()
 
 
 def collect(collector: BaseCollector) -> Iterator[TensorDictBase]:

@@ -6,6 +6,7 @@ ray:                         # used by collector=ray: one Ray actor per worker
   address: null              # null: start Ray in this process; "auto" or "ray://<head>:10001": join that cluster
   num_cpus: null             # CPUs of a Ray started here (null: all of this machine's)
   cpus_per_worker: 1         # Ray CPUs reserved by each collector actor
+  start_timeout_s: 300       # the actors' CPUs must be free within this, else an error (never an endless wait)
   runtime_env: null          # for a cluster, e.g. {working_dir: ., excludes: [outputs, checkpoints, .venv]}
 frames_per_batch: 64         # collected per iteration, over all workers
 buffer_size: 10000           # the paper's replay buffer of 1e4 transitions

@@ -1,8 +1,13 @@
 """torchrl's RayCollector on a local Ray cluster started here: the same batches as MultiSyncCollector's,
-weights and epsilon reaching the remote workers, and a short training through ``train.collector=ray``."""
+weights and epsilon reaching the remote workers, a short training through ``train.collector=ray``, actors
+that cannot get their CPUs failing within the start-up timeout, and a killed actor ending training with a
+checkpoint and a clear error."""
 
 from __future__ import annotations
 
+import re
+import threading
+import time
 from functools import partial
 
 import pytest
@@ -10,7 +15,9 @@ import torch
 from tensordict.nn import TensorDictSequential
 from torchrl.modules import EGreedyModule
 
-from abn_torchrl.collectors import make_collector, ray_init_config, sync_weights
+import abn_torchrl.train_dqn
+from abn_torchrl.checkpoint import load_checkpoint
+from abn_torchrl.collectors import CollectorError, make_collector, ray_init_config, sync_weights
 from abn_torchrl.modules import make_q_actor
 from abn_torchrl.train_dqn import build_network, load_dqn, make_training_env, train, validate
 
@@ -21,7 +28,7 @@ TINY = [
     "model.channels=[8,16,16]", "model.hidden=32", "train.num_workers=2", "train.frames_per_batch=32",
     "train.batch_size=16", "train.learning_starts=32", "train.eval_episodes=1",
 ]  # fmt: skip
-LOCAL_RAY = {"address": None, "num_cpus": 2, "cpus_per_worker": 1, "runtime_env": None}
+LOCAL_RAY = {"address": None, "num_cpus": 2, "cpus_per_worker": 1, "runtime_env": None, "start_timeout_s": 120}
 
 
 @pytest.fixture(scope="module")
@@ -73,3 +80,48 @@ def test_a_short_training_collects_with_ray(compose_config, local_ray, tmp_path)
     assert summary["frames"] == 128 and summary["updates"] > 0
     _, saved = load_dqn(tmp_path / "checkpoints" / "dqn.pt")
     assert saved.train.collector == "ray"
+
+
+def test_actors_that_cannot_get_their_cpus_fail_within_the_start_timeout(compose_config, local_ray):
+    # as on a cluster too small for them (with train.ray.address, validate cannot count its CPUs)
+    cfg = compose_config("train_dqn", TINY)
+    actor = make_q_actor(build_network(cfg))
+    policy = TensorDictSequential(actor, EGreedyModule(actor.spec, eps_init=1.0, eps_end=1.0))
+    env_fn = partial(make_training_env, dict(cfg.env), 1)
+    seeds, started = [{"seed": i} for i in range(3)], time.monotonic()
+    with pytest.raises(CollectorError, match=r"could not start 3 collector actors x 1 CPUs within 2 s .* has 2 CPUs"):
+        make_collector("ray", env_fn, policy, seeds, 48, 96, LOCAL_RAY | {"start_timeout_s": 2})
+    assert time.monotonic() - started < 30
+    deadline = time.monotonic() + 10
+    while local_ray.available_resources().get("CPU") != 2:  # the reservation is given back
+        assert time.monotonic() < deadline, local_ray.available_resources()
+        time.sleep(0.1)
+
+
+def test_a_killed_ray_actor_ends_training_with_a_checkpoint_and_a_clear_error(compose_config, local_ray, tmp_path,
+                                                                             monkeypatch):  # fmt: skip
+    collectors = []
+
+    def keep(*args, **kwargs):
+        collectors.append(make_collector(*args, **kwargs))
+        return collectors[-1]
+
+    monkeypatch.setattr(abn_torchrl.train_dqn, "make_collector", keep)
+    every = ["train.checkpoint_every_frames=64", "train.eval_every_frames=100000"]
+    cfg = compose_config("train_dqn", [*TINY, "train.collector=ray", "train.frames=100000", *every])
+    checkpoint, killed = tmp_path / "checkpoints" / "dqn.pt", []
+
+    def kill_an_actor_after_the_first_checkpoint():
+        deadline = time.monotonic() + 300
+        while not checkpoint.is_file() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        local_ray.kill(collectors[0].remote_collectors[0])
+        killed.append(time.monotonic())
+
+    threading.Thread(target=kill_an_actor_after_the_first_checkpoint, daemon=True).start()
+    with pytest.raises(CollectorError, match=r"(the collector failed|could not update the collector's weights)") as err:
+        train(cfg, tmp_path)
+    print(f"killed actor -> error in {time.monotonic() - killed[0]:.1f} s")
+    assert killed and time.monotonic() - killed[0] < 60  # the bound: an error, never a hang
+    stopped_at = int(re.search(r"training stopped at (\d+) frames", str(err.value)).group(1))
+    assert load_checkpoint(checkpoint, "dqn")["frames"] == stopped_at >= 64
