@@ -6,7 +6,11 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
+from omegaconf import OmegaConf
+
 CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
+# ${abn.sum:a,b,...} in the configs: e.g. the Slurm launcher's cpus_per_task = train.num_workers + 1
+OmegaConf.register_new_resolver("abn.sum", lambda *values: sum(values), replace=True)
 
 
 class ConfigError(ValueError):

@@ -36,6 +36,15 @@ def test_the_slurm_launcher_config_has_the_keys_users_override():
     assert launcher.submitit_folder.endswith("/.submitit/%j")
 
 
+def test_the_slurm_launcher_gets_the_cpus_from_train_num_workers():
+    from hydra.utils import instantiate
+
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="train_dqn", overrides=["hydra/launcher=slurm", "train.num_workers=4"],
+                      return_hydra_config=True)  # fmt: skip
+    assert instantiate(cfg.hydra.launcher).params["cpus_per_task"] == 5  # as Hydra builds it for a sweep
+
+
 def test_the_optuna_sweep_searches_lr_target_update_and_epsilon():
     cfg = hydra_config(["+sweep=optuna_dqn", "hydra/launcher=joblib"])
     assert cfg.sweeper._target_.endswith("OptunaSweeper") and cfg.sweeper.direction == "maximize"

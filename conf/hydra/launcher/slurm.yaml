@@ -1,5 +1,7 @@
-# Slurm through submitit (hydra-submitit-launcher), with this project's defaults; override any key:
+# Slurm through submitit (hydra-submitit-launcher): hydra/launcher=slurm is hydra-submitit-launcher's
+# submitit_slurm (the defaults list below) with this project's defaults; override any key:
 #   python -m abn_torchrl.train_dqn -m hydra/launcher=slurm hydra.launcher.partition=cpu env.input=rgb,depth,semantic
+# (hydra/launcher=submitit_slurm also works, with submitit's own defaults: 1 CPU, no time limit set here.)
 # Every job runs `python -m abn_torchrl.train_dqn` with this Python on a compute node, so the checkout and
 # its .venv must be on a filesystem the nodes share (docs/scale.md).
 defaults:
@@ -9,7 +11,8 @@ defaults:
 partition: null              # your cluster's partition; null = the cluster's default
 account: null
 timeout_min: 120             # a preset=paper run (250k frames) took 35 min on 2 shared CPUs here
-cpus_per_task: 3             # the learner + train.num_workers (2) collector processes
+cpus_per_task: ${abn.sum:${train.num_workers},1}  # the learner + train.num_workers collector processes (3 by
+                             # default); one value per launch: from train.num_workers as composed before the sweep
 mem_gb: 8                    # ~1.7 GB per process measured here, plus the 10k-transition replay buffer
 gpus_per_node: 0             # the DQN is small; CPU collection dominates
 tasks_per_node: 1
