@@ -62,7 +62,10 @@ def validate(cfg: DictConfig) -> None:
 
 
 def collect_dataset(dqn: NavQNetwork, env_cfg: dict, frames: int, epsilon: float, seed: int) -> TensorDictBase:
-    """States visited by the DQN (epsilon-greedy) with its Q-values and feature maps."""
+    """States visited by the DQN (epsilon-greedy) with its Q-values and feature maps; the same
+    ``seed`` gives the same states (it also seeds torch's global generator, which the random
+    actions draw from)."""
+    torch.manual_seed(seed)
     actor = make_q_actor(dqn)
     policy = TensorDictSequential(actor, EGreedyModule(actor.spec, eps_init=epsilon, eps_end=epsilon))
     collector = Collector(partial(make_env, env_cfg), policy, create_env_kwargs={"seed": seed},

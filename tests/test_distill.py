@@ -8,9 +8,10 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 import torch
+from omegaconf import OmegaConf
 
 from abn_torchrl.config import ConfigError
-from abn_torchrl.distill import load_branch, validate
+from abn_torchrl.distill import collect_dataset, load_branch, validate
 from abn_torchrl.train_dqn import load_dqn_network
 
 
@@ -33,6 +34,19 @@ def test_distillation_writes_branch_metrics_and_figures(tiny_dqn_run, tiny_disti
     for stats in shares.values():
         if stats["count"]:
             assert sum(stats[k] for k in ("left_third", "middle_third", "right_third")) == pytest.approx(1.0)
+
+
+def test_the_same_seed_visits_the_same_states(tiny_dqn_run):
+    dqn, cfg = load_dqn_network(tiny_dqn_run)
+    env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
+    visits = []
+    for global_seed in (1, 2):
+        torch.manual_seed(global_seed)  # what ran before must not matter
+        visits.append(collect_dataset(dqn, env_cfg, 60, 0.5, seed=3_000_123))
+    assert torch.equal(visits[0]["image"], visits[1]["image"])
+    assert torch.equal(visits[0]["action_value"], visits[1]["action_value"])
+    other = collect_dataset(dqn, env_cfg, 60, 0.5, seed=3_000_124)
+    assert not torch.equal(other["image"], visits[0]["image"])
 
 
 BAD = [("distill.lr=0", "distill.lr"), ("distill.map_variant=max", "map_variant"),
