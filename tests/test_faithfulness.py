@@ -69,7 +69,8 @@ BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", 
        ("distill.lr=0", "distill.lr"), ("distill.val_fraction=1", "distill.val_fraction"),
        ("runs.seed1.dqn=missing.pt", "runs.seed1.dqn"),
        ("+runs.other.dqn=checkpoints/dqn_rgb.pt", "runs.other.branch is missing"),
-       ("+runs.other={dqn: checkpoints/dqn_rgb.pt, branch: checkpoints/attention_rgb.pt}", "share one input type")]  # fmt: skip
+       ("+runs.other={dqn: checkpoints/dqn_rgb.pt, branch: checkpoints/attention_rgb.pt}",
+        "share one input type")]  # fmt: skip
 
 
 @pytest.mark.parametrize(("override", "key"), BAD)
