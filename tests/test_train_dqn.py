@@ -195,13 +195,13 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
 
 
 @pytest.mark.slow
-def test_weights_and_epsilon_reach_the_collector_workers(compose_config):
+def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced(compose_config):
     from functools import partial
 
     from tensordict.nn import TensorDictSequential
-    from torchrl.collectors import MultiSyncCollector
     from torchrl.modules import EGreedyModule
 
+    from abn_torchrl.collectors import make_collector, sync_weights
     from abn_torchrl.modules import make_q_actor
     from abn_torchrl.train_dqn import build_network, make_training_env
 
@@ -210,16 +210,20 @@ def test_weights_and_epsilon_reach_the_collector_workers(compose_config):
     actor = make_q_actor(network)
     egreedy = EGreedyModule(actor.spec, eps_init=1.0, eps_end=0.0, annealing_num_steps=1)
     env_fn = partial(make_training_env, dict(cfg.env), 1)
-    collector = MultiSyncCollector([env_fn, env_fn], TensorDictSequential(actor, egreedy), frames_per_batch=40,
-                                   total_frames=-1, auto_register_policy_transforms=False)  # fmt: skip
+    collector = make_collector("multisync", env_fn, TensorDictSequential(actor, egreedy), [{"seed": 0}, {"seed": 1}],
+                               frames_per_batch=40, total_frames=-1)  # fmt: skip
     batches = iter(collector)
     first = next(batches)
     assert first["action"].unique().numel() > 1  # epsilon 1: random actions
     egreedy.step(1)  # epsilon -> 0
     with torch.no_grad():
         network.head[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e6]))  # greedy action: always 2
-    collector.update_policy_weights_()
+    next(batches)  # workers may have started this batch before the change: it proves nothing
+    unsynced = next(batches)
+    sync_weights(collector)
+    next(batches)
     after = next(batches)
     collector.shutdown()
+    assert unsynced["action"].unique().numel() > 1  # the learner's changes are not read in place
     assert egreedy.eps.item() == 0.0
     assert (after["action"] == 2).all()

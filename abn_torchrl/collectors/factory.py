@@ -17,6 +17,7 @@ from typing import Any
 from tensordict import TensorDictBase
 from torchrl.collectors import BaseCollector, Collector, MultiSyncCollector
 from torchrl.collectors.distributed import RayCollector
+from torchrl.weight_update import SharedMemWeightSyncScheme
 
 COLLECTORS = ("multisync", "ray")
 
@@ -66,6 +67,9 @@ def make_collector(
         frames_per_batch=frames_per_batch,
         total_frames=total_frames,
         auto_register_policy_transforms=False,
+        # workers keep a private copy of the weights, replaced only by sync_weights between two policy
+        # calls: no policy call reads a half-applied optimiser step (torchrl's default from 0.16)
+        weight_sync_schemes={"policy": SharedMemWeightSyncScheme(atomic=True)},
     )
 
 
