@@ -23,6 +23,14 @@ def require_positive_int(value: Any, key: str) -> int:
     return value
 
 
+def require_collected_frames(value: Any, key: str) -> int:
+    """A number of states gathered by one collector in batches of up to 500: at most 500 or a multiple of it."""
+    require_positive_int(value, key)
+    if value > 500 and value % 500:
+        raise ConfigError(f"{key} ({value}) must be at most 500 or a multiple of 500 (collector batches)")
+    return value
+
+
 def require_choices(values: Iterable[Any], allowed: Iterable[Any], key: str) -> list:
     values, allowed = list(values), list(allowed)
     unknown = [v for v in values if v not in allowed]

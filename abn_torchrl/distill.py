@@ -27,7 +27,7 @@ from tqdm import tqdm
 
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint, write_text_atomic
-from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
 from abn_torchrl.envs.home_nav import ACTION_NAMES
@@ -43,10 +43,9 @@ DATASET_KEYS = ["image", "subgoal_features", "action_value", ("collector", "traj
 
 def validate(cfg: DictConfig) -> None:
     d = cfg.distill
-    for key in ("frames", "epochs", "batch_size"):
+    for key in ("epochs", "batch_size"):
         require_positive_int(d[key], f"distill.{key}")
-    if d.frames > 500 and d.frames % 500:
-        raise ConfigError(f"distill.frames ({d.frames}) must be at most 500 or a multiple of 500 (collector batches)")
+    require_collected_frames(d.frames, "distill.frames")
     for width in d.hidden:
         require_positive_int(width, "distill.hidden")
     require_positive_int(cfg.maps.gif_max_steps, "maps.gif_max_steps")

@@ -22,7 +22,7 @@ from tqdm import tqdm
 
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
-from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_positive_int
+from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.distill import validate as validate_distill
 from abn_torchrl.envs.home_nav import ACTION_NAMES
@@ -44,10 +44,9 @@ def validate_settings(cfg: DictConfig) -> None:
     """Check the ``explain`` group and the ``distill`` group its sanity check trains with (the
     pipeline checks them before its checkpoints exist)."""
     e = cfg.explain
-    for key in ("states", "step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
+    for key in ("step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
         require_positive_int(e[key], f"explain.{key}")
-    if e.states > 500 and e.states % 500:
-        raise ConfigError(f"explain.states ({e.states}) must be at most 500 or a multiple of 500 (collector batches)")
+    require_collected_frames(e.states, "explain.states")
     if e.states < 2:
         raise ConfigError("explain.states must be at least 2 (the intervals resample states)")
     require_choices(e.methods, METHODS, "explain.methods")
@@ -59,11 +58,9 @@ def validate_settings(cfg: DictConfig) -> None:
     if not 0 <= e.epsilon <= 1:
         raise ConfigError(f"explain.epsilon must be in [0, 1], got {e.epsilon}")
     s = e.sanity
-    for key in ("states", "frames", "epochs"):
+    for key in ("states", "epochs"):
         require_positive_int(s[key], f"explain.sanity.{key}")
-    if s.frames > 500 and s.frames % 500:
-        raise ConfigError(f"explain.sanity.frames ({s.frames}) must be at most 500 or a multiple of 500 "
-                          "(collector batches)")  # fmt: skip
+    require_collected_frames(s.frames, "explain.sanity.frames")
     milestones = list(s.milestones)
     for m in milestones:
         require_positive_int(m, "explain.sanity.milestones")

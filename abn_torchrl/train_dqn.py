@@ -334,7 +334,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         if collector is not None:
             collector.shutdown()
     if evaluated_at != frames:
-        eval_metrics = evaluate()
+        eval_metrics, evaluated_at = evaluate(), frames
     checkpoint()
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip

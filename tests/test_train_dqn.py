@@ -75,6 +75,7 @@ def test_a_rerun_in_a_run_folder_with_another_config_is_refused(compose_config, 
 def test_a_run_killed_after_its_final_checkpoint_is_not_evaluated_twice(compose_config, tmp_path):
     cfg = compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"])
     first = train(cfg, tmp_path)
+    assert load_checkpoint(tmp_path, "dqn")["evaluated_at"] == 64  # the final checkpoint holds the evaluation
     (tmp_path / "train.json").unlink()  # the kill came between the final checkpoint and train.json
     second = train(cfg, tmp_path)
     assert second["eval"] == first["eval"] and second["frames"] == 64

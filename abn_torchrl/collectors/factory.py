@@ -99,11 +99,10 @@ class ReservedRayCollector(RayCollector):
         import ray
         from ray.util.scheduling_strategies import PlacementGroupSchedulingStrategy
 
-        owns_ray = not ray.is_initialized()
-        if owns_ray:
-            ray.init(**ray_init_config(ray_cfg))
-        group = None
+        owns_ray, group = not ray.is_initialized(), None
         try:
+            if owns_ray:
+                ray.init(**ray_init_config(ray_cfg))
             group = reserve_ray_cpus(len(worker_kwargs), ray_cfg["cpus_per_worker"], ray_cfg["start_timeout_s"])
             collector = cls(
                 [env_fn] * len(worker_kwargs),

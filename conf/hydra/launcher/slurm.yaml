@@ -1,7 +1,7 @@
 # Slurm through submitit (hydra-submitit-launcher): hydra/launcher=slurm is hydra-submitit-launcher's
 # submitit_slurm (the defaults list below) with this project's defaults; override any key:
 #   python -m abn_torchrl.train_dqn -m hydra/launcher=slurm hydra.launcher.partition=cpu env.input=rgb,depth,semantic
-# (hydra/launcher=submitit_slurm also works, with submitit's own defaults: 1 CPU, no time limit set here.)
+# (hydra/launcher=submitit_slurm also works, with the plugin's own defaults: no CPU count, a 60 min limit.)
 # Every job runs `python -m abn_torchrl.train_dqn` with this Python on a compute node, so the checkout and
 # its .venv must be on a filesystem the nodes share (docs/scale.md).
 defaults:
