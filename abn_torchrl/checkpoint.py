@@ -1,5 +1,4 @@
-"""Checkpoints: atomic writes (:mod:`abn_torchrl.atomic`, re-exported here), and safe loading
-(``torch.load(weights_only=True)``)."""
+"""Checkpoints: atomic writes (:mod:`abn_torchrl.atomic`) and safe loading (``torch.load(weights_only=True)``)."""
 
 from __future__ import annotations
 
@@ -9,10 +8,7 @@ from typing import Any
 
 import torch
 
-from abn_torchrl.atomic import TEMP_SUFFIX, write_atomic, write_text_atomic
-
-__all__ = ["TEMP_SUFFIX", "CheckpointError", "load_checkpoint", "load_state", "save_checkpoint", "write_atomic",
-           "write_text_atomic"]  # fmt: skip
+from abn_torchrl.atomic import TEMP_SUFFIX, write_atomic
 
 
 class CheckpointError(RuntimeError):

@@ -26,7 +26,8 @@ from torchrl.record import CSVLogger
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint, write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses

@@ -22,7 +22,8 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, run_trial, summarize
@@ -210,10 +211,12 @@ def training_seeds(train_cfg: DictConfig, path: str | Path) -> dict[str, range]:
             range(0, train_cfg.eval_seed + train_cfg.train.eval_episodes)}  # fmt: skip
 
 
-def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]) -> dict[str, range]:
+def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig],
+                        planned_segnet: tuple[int, dict[str, range]] | None = None) -> dict[str, range]:  # fmt: skip
     """The real-proxy checks of every app that runs agents there (evaluate, real_demo, pipeline):
     a held-out appearance, an env config each agent (``{name: its env config}``) runs under, and for the
-    semantic agents a loadable ``real_proxy.segnet`` trained on images of their size. Returns the episode
+    semantic agents a SegNet trained on images of their size: the loadable ``real_proxy.segnet``, or
+    ``planned_segnet`` (image size, view seeds) for one the caller has yet to train. Returns the episode
     seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
     if real_proxy.env.appearance == "sim":
         raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
@@ -222,15 +225,19 @@ def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]
     semantic = {name: env for name, env in agents.items() if env.input == "semantic"}
     if not semantic:
         return {}
-    try:
-        _, size = load_segnet(real_proxy.segnet)
-        views = load_segnet_view_seeds(real_proxy.segnet)
-    except CheckpointError as err:
-        raise ConfigError(f"real_proxy.segnet: {err}") from None
+    if planned_segnet is None:
+        try:
+            _, size = load_segnet(real_proxy.segnet)
+            views = load_segnet_view_seeds(real_proxy.segnet)
+        except CheckpointError as err:
+            raise ConfigError(f"real_proxy.segnet: {err}") from None
+        what, trained = "real_proxy.segnet", "was trained"
+    else:
+        (size, views), what, trained = planned_segnet, "the run's SegNet", "will train"
     for name, env in semantic.items():
         if env.image_size != size:
-            raise ConfigError(f"real_proxy.segnet was trained on {size} px images; {name} reads {env.image_size} px")
-    return {f"the views of real_proxy.segnet ({key})": seeds for key, seeds in views.items()}
+            raise ConfigError(f"{what} {trained} on {size} px images; {name} reads {env.image_size} px")
+    return {f"the views of {what} ({key})": seeds for key, seeds in views.items()}
 
 
 def checkpoints_of(cfg: DictConfig) -> list[str]:

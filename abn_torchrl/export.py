@@ -12,7 +12,8 @@ import json
 import subprocess
 from pathlib import Path
 
-from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint, write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
 
 KEPT = ("kind", "loss", "config", "frames", "updates", "wall_time_s")
 

@@ -21,7 +21,8 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.distill import validate as validate_distill
@@ -41,8 +42,7 @@ CHUNK = 64
 
 
 def validate_settings(cfg: DictConfig) -> None:
-    """Check the ``explain`` group and the ``distill`` group its sanity check trains with (the
-    pipeline checks them before its checkpoints exist)."""
+    """Check the ``explain`` group (the pipeline checks it before its checkpoints exist)."""
     e = cfg.explain
     for key in ("step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
         require_positive_int(e[key], f"explain.{key}")
@@ -67,11 +67,11 @@ def validate_settings(cfg: DictConfig) -> None:
     if milestones != sorted(set(milestones)) or (milestones and milestones[-1] >= s.epochs):
         raise ConfigError(f"explain.sanity.milestones must be increasing epochs below explain.sanity.epochs "
                           f"({s.epochs}), got {milestones}")  # fmt: skip
-    validate_distill(cfg)
 
 
 def validate(cfg: DictConfig) -> None:
     validate_settings(cfg)
+    validate_distill(cfg)  # the sanity check retrains a branch with these settings
     if not cfg.runs:
         raise ConfigError("runs must name at least one (dqn, branch) checkpoint pair")
     inputs = {}
@@ -193,17 +193,23 @@ def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray],
     def pooled(method: str, mode: str) -> np.ndarray:
         return np.concatenate([r[method][mode]["auc"] for r in per_run.values()])
 
-    intervals, paired = {}, {}
+    intervals = score_intervals({m: {mode: pooled(m, mode) for mode in MODES} for m in e.methods}, strata, clusters,
+                                e.bootstrap)  # fmt: skip
+    paired = {}
     for method in e.methods:
-        intervals[method] = {mode: {score: bootstrap_mean(pooled(method, mode)[:, k], strata, e.bootstrap, seed=k,
-                                                          clusters=clusters)
-                                    for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
         if method != REFERENCE:
             paired[method] = {mode: {score: paired_comparison(pooled(REFERENCE, mode)[:, k],
                                                               pooled(method, mode)[:, k], strata, e.bootstrap, seed=k,
                                                               clusters=clusters)
                                      for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
     return intervals, paired
+
+
+def score_intervals(aucs: dict[str, dict[str, np.ndarray]], strata, clusters, n_boot: int) -> dict:
+    """``{method: {mode: (N, len(SCORES)) AUCs}}`` -> the mean and bootstrap interval of every score."""
+    return {method: {mode: {score: bootstrap_mean(values[:, k], strata, n_boot, seed=k, clusters=clusters)
+                            for k, score in enumerate(SCORES)} for mode, values in by_mode.items()}
+            for method, by_mode in aucs.items()}  # fmt: skip
 
 
 def unique_episodes(episodes: dict[str, np.ndarray]) -> np.ndarray:
@@ -220,9 +226,8 @@ def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray]
     """Per run: mean AUC with its own episode-bootstrap interval; per method, mode and score: the
     spread of the run means across runs (their mean, standard deviation, min and max)."""
     e = cfg.explain
-    by_run = {name: {method: {mode: {score: bootstrap_mean(r[method][mode]["auc"][:, k], None, e.bootstrap, seed=k,
-                                                           clusters=episodes[name])
-                                     for k, score in enumerate(SCORES)} for mode in MODES} for method in e.methods}
+    by_run = {name: score_intervals({m: {mode: r[m][mode]["auc"] for mode in MODES} for m in e.methods}, None,
+                                    episodes[name], e.bootstrap)
               for name, r in per_run.items()}  # fmt: skip
     spread = {}
     for method in e.methods:

@@ -27,7 +27,8 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import distill
 from abn_torchrl.distill import validate as validate_distill
@@ -40,7 +41,7 @@ from abn_torchrl.faithfulness import validate_settings as validate_explain_setti
 from abn_torchrl.real_demo import real_demo
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
-from abn_torchrl.train_dqn import train
+from abn_torchrl.train_dqn import stored_config, train
 from abn_torchrl.train_dqn import validate as validate_training
 from abn_torchrl.train_segnet import data_env_config, view_seeds
 from abn_torchrl.train_segnet import run as train_segnet
@@ -57,24 +58,20 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError("tour.seeds must list at least one seed")
     if cfg.dqn_checkpoint is None:
         validate_training(cfg)
-        agent, train_cfg = "env", cfg
+        agent, train_cfg = "the agent this run trains", cfg
     else:
         try:
-            train_cfg = OmegaConf.create(load_checkpoint(cfg.dqn_checkpoint, "dqn")["config"])
+            train_cfg = stored_config(load_checkpoint(cfg.dqn_checkpoint, "dqn"))
         except CheckpointError as err:
             raise ConfigError(f"dqn_checkpoint: {err}") from None
         agent = "dqn_checkpoint"
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     require_positive_int(cfg.evaluate.real_trials_in_table, "evaluate.real_trials_in_table")
+    planned_segnet = None
     if cfg.real_proxy.segnet is None:  # the quick SegNet trained in the run
         validate_segnet(segnet_config(cfg))
-        size = split_env_config(data_env_config(segnet_config(cfg)))[0].image_size
-        if train_cfg.env.input == "semantic" and train_cfg.env.image_size != size:
-            raise ConfigError(f"dqn_checkpoint reads {train_cfg.env.image_size} px images; the run's SegNet would "
-                              f"train on env.image_size ({size} px)")  # fmt: skip
-        segnet_seeds = {f"the run's SegNet views ({key})": seeds for key, seeds in view_seeds(cfg.segnet).items()}
-    else:
-        segnet_seeds = validate_real_proxy(cfg.real_proxy, {agent: train_cfg.env})
+        planned_segnet = (split_env_config(data_env_config(segnet_config(cfg)))[0].image_size, view_seeds(cfg.segnet))
+    segnet_seeds = validate_real_proxy(cfg.real_proxy, {agent: train_cfg.env}, planned_segnet)
     e = cfg.evaluate
     require_disjoint_seeds(
         "evaluate.seed", range(e.seed, e.seed + e.trials), training_seeds(train_cfg, agent) | segnet_seeds

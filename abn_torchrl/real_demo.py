@@ -14,7 +14,8 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import load_branch
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import yaml
 
-from abn_torchrl.checkpoint import write_text_atomic
+from abn_torchrl.atomic import write_text_atomic
 
 
 def job_dirs(sweep_dir: Path) -> list[Path]:

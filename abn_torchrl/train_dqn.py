@@ -31,8 +31,8 @@ from torchrl.record import CSVLogger, TensorboardLogger
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.atomic import copy_atomic
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint, write_text_atomic
+from abn_torchrl.atomic import copy_atomic, write_text_atomic
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import COLLECTORS, CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import ConfigError, require_choices, require_positive_int
 from abn_torchrl.envs import make_env
@@ -135,11 +135,19 @@ def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = 
     return env
 
 
+def stored_config(state: dict) -> DictConfig:
+    """The training config stored in a ``dqn`` checkpoint, without the options removed since (``env.shader``:
+    the renderer always uses the minimal shader)."""
+    cfg = OmegaConf.create(state.get("config", {}))
+    if "env" in cfg:
+        cfg.env.pop("shader", None)
+    return cfg
+
+
 def load_dqn_network(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
     """The trained Q-network (eval mode) and the training config stored in a ``dqn`` checkpoint."""
     state = load_checkpoint(path, "dqn")
-    cfg = OmegaConf.create(state["config"])
-    cfg.env.pop("shader", None)  # a removed option (the renderer always uses the minimal shader)
+    cfg = stored_config(state)
     network = build_network(cfg)
     load_state(DQNLoss(make_q_actor(network), delay_value=True), state["loss"], "network", path)
     return network.eval(), cfg
@@ -178,8 +186,6 @@ def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
     """
     current = OmegaConf.to_container(cfg, resolve=True)
     stored = {key: stored.get(key, "<unset>") for key in TRAINING_KEYS}
-    if isinstance(stored["env"], dict):
-        stored["env"] = {k: v for k, v in stored["env"].items() if k != "shader"}  # a removed option
     old, new = _flatten(stored), _flatten({key: current.get(key, "<unset>") for key in TRAINING_KEYS})
     old, new = ({k: v for k, v in d.items() if not _resumable(k)} for d in (old, new))
     differ = sorted(k for k in old.keys() | new.keys() if old.get(k, "<unset>") != new.get(k, "<unset>"))
@@ -222,7 +228,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     if resume is not None:
         state = load_checkpoint(resume, "dqn")
         if not cfg.resume:
-            check_same_run(cfg, state.get("config", {}), resume)
+            check_same_run(cfg, OmegaConf.to_container(stored_config(state)), resume)
         missing = [key for key in ("optimizer", "egreedy", "torch_rng") if key not in state]
         if missing:
             raise CheckpointError(f"checkpoint {resume} cannot be resumed: it holds no {', '.join(missing)} "

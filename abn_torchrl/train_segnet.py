@@ -22,8 +22,9 @@ from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint, write_text_atomic
-from abn_torchrl.config import ConfigError, require_positive_int
+from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint
+from abn_torchrl.config import ConfigError, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses
 from abn_torchrl.envs.factory import split_env_config
@@ -75,11 +76,9 @@ def validate(cfg: DictConfig) -> None:
         if seeds.start < FIRST_SEGNET_SEED:
             raise ConfigError(f"{key} ({seeds.start}) must be at least {FIRST_SEGNET_SEED}: lower episode seeds belong "
                               "to DQN training and the navigation trials")  # fmt: skip
-    train_seeds, val_seeds = ranges.values()
-    if train_seeds.start < val_seeds.stop and val_seeds.start < train_seeds.stop:
-        raise ConfigError(f"segnet.train_seed and segnet.val_seed ranges overlap: [{train_seeds.start}, "
-                          f"{train_seeds.stop}) and [{val_seeds.start}, {val_seeds.stop}); the held-out views must "
-                          "come from other episodes")  # fmt: skip
+    # the held-out views must come from other episodes than the training views
+    require_disjoint_seeds("segnet.val_seed", ranges["segnet.val_seed"],
+                           {"segnet.train_seed": ranges["segnet.train_seed"]})  # fmt: skip
 
 
 def view_seeds(s: DictConfig | dict) -> dict[str, range]:

@@ -16,7 +16,7 @@ def test_presets_are_valid(compose_config, preset):
 @pytest.mark.parametrize(("override", "key"), [
     ("explain.step=0", "explain.step"), ("distill.lr=-1", "distill.lr"), ("tour.seeds=[]", "tour.seeds"),
     ("evaluate.seed=0", r"evaluate\.seed: episode seeds \[0, "),
-    ("evaluate.seed=4000000", "the run's SegNet views"),
+    ("evaluate.seed=4000000", "the views of the run's SegNet"),
     ("real_proxy.segnet=checkpoints/segnet.pt", "the views of real_proxy"),
     ("real_proxy.env.appearance=sim", "real_proxy.env.appearance"),
 ])  # fmt: skip
@@ -24,3 +24,10 @@ def test_a_bad_value_of_any_stage_fails_before_the_first(compose_config, overrid
     overrides = [override, "evaluate.seed=4000100"] if override.startswith("real_proxy.segnet") else [override]
     with pytest.raises(ConfigError, match=key):
         validate(compose_config("pipeline", overrides))
+
+
+def test_the_runs_segnet_must_train_on_the_agents_image_size(compose_config):
+    agent = ["dqn_checkpoint=checkpoints/dqn_semantic.pt"]  # reads 64 px images
+    validate(compose_config("pipeline", agent))
+    with pytest.raises(ConfigError, match="the run's SegNet will train on 32 px images; dqn_checkpoint reads 64 px"):
+        validate(compose_config("pipeline", [*agent, "env.image_size=32"]))
