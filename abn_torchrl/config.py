@@ -23,6 +23,12 @@ def require_positive_int(value: Any, key: str) -> int:
     return value
 
 
+def require_number(value: Any, key: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(f"{key} must be a number, got {value!r}")
+    return value
+
+
 def require_collected_frames(value: Any, key: str) -> int:
     """A number of states gathered by one collector in batches of up to 500: at most 500 or a multiple of it."""
     require_positive_int(value, key)

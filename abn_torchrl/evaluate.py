@@ -1,17 +1,21 @@
-"""``python -m abn_torchrl.evaluate checkpoint=PATH``: the paper's navigation evaluation, sim and real proxy.
+"""``python -m abn_torchrl.evaluate checkpoint=PATH``: the paper's navigation evaluation, with blind baselines.
 
-N trials from held-out seeded episodes (random start, given goal), greedy policy; success = final
-distance to the goal < 0.5 m. Each checkpoint runs in its own (sim) env and in the real proxy
-(``conf/real_proxy``: the held-out look, layout shifts, noisy sensors, SegNet semantics) on the same
-episode seeds. Writes ``navigation.json``, ``navigation.md`` (the paper's Table I with its Sim. and
-Real columns, one row per checkpoint, plus the all-trials statistics) and top-down trajectory plots.
+N trials from held-out seeded episodes (random start, given goal, unmapped clutter), greedy policy;
+success = final distance to the goal < 0.5 m. Each checkpoint runs in its own env config in three
+columns on the same episode seeds: the seen homes and the unseen homes (``conf/homes``) in the sim
+look, and the real proxy (``conf/real_proxy``: the held-out look, layout shifts, noisy sensors, SegNet
+semantics) in the seen homes. Rows without a camera (``baselines``: the scripted sub-goal follower;
+a blind DQN is a checkpoint with ``env.input=blind``) measure what the camera adds, and each
+checkpoint's camera reliance is measured on its seen trials. Writes ``navigation.json``,
+``navigation.md`` (Table I plus the all-trials statistics and the reliance table),
+``camera_reliance.png`` and top-down trajectory plots.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import hydra
@@ -24,25 +28,34 @@ from tqdm import tqdm
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError
-from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
-from abn_torchrl.envs import make_env
+from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_number, require_positive_int
+from abn_torchrl.envs import SubgoalFollower, make_env
+from abn_torchrl.envs.counterfactual import CameraReliance
 from abn_torchrl.envs.evaluation import base_env, run_trial, summarize
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
+from abn_torchrl.record import save_reliance_figure
 from abn_torchrl.scene import save_topdown
+from abn_torchrl.scene.homes import load_homes
+from abn_torchrl.scene.layout import LayoutError, resolve_scene_path
 from abn_torchrl.train_dqn import load_dqn
 from abn_torchrl.train_segnet import load_segnet, load_segnet_view_seeds
 
-INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation"}
+INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation", "blind": "Blind (no camera)"}
 # what the network was trained to read: an evaluation may not change these
 NETWORK_INPUT_KEYS = ("input", "image_size", "semantic_encoding", "max_depth", "subgoal_max_distance")
 RUN_CHECKPOINTS = ("dqn", "best")  # the file names train_dqn writes in a run folder
-COLUMNS = ("sim", "real")  # the checkpoint's own env; the real proxy
+COLUMNS = ("seen", "unseen", "real")  # sim look in the seen / unseen homes; the real proxy in the seen homes
+COLUMN_TITLES = {"seen": "Seen", "unseen": "Unseen", "real": "Real"}
+BASELINES = ("follower",)  # rows without a checkpoint
+# the task every row is evaluated on, from this app's env config, whatever the agent trained on
+TASK_KEYS = ("clutter", "subgoal_track_radius")
 
 
 def env_overrides(cfg: DictConfig) -> dict:
-    """The ``env.*`` keys given on the command line, with their composed values, to apply over a
-    checkpoint's env config; keys that change what the network reads are refused."""
+    """The ``env.*`` keys to apply over a checkpoint's env config: the task (``TASK_KEYS``, so every
+    row meets the same clutter) and those given on the command line, with their composed values;
+    keys that change what the network reads are refused."""
     keys = []
     for item in HydraConfig.get().overrides.task:
         key = item.lstrip("+").partition("=")[0]
@@ -52,7 +65,7 @@ def env_overrides(cfg: DictConfig) -> dict:
     if fixed:
         raise ConfigError(f"env.{fixed[0]} is fixed by the checkpoint the network was trained with; do not override it")
     env = OmegaConf.to_container(cfg.env, resolve=True)
-    return {key: env[key] for key in dict.fromkeys(keys)}
+    return {key: env[key] for key in dict.fromkeys([*TASK_KEYS, *keys])}
 
 
 def agent_name(path: str | Path) -> str:
@@ -66,55 +79,101 @@ def agent_name(path: str | Path) -> str:
     return path.stem
 
 
-def evaluate_checkpoint(
-    path: str,
+def column_env(env: Mapping | DictConfig, column: str, homes: Mapping, real_proxy_env: Mapping | None) -> DictConfig:
+    """An agent's env config for a Table I column: the seen or unseen homes, and for ``real`` the
+    real proxy's keys (``real_proxy_env``) in the seen homes."""
+    layout = list(homes["unseen" if column == "unseen" else "seen"])
+    return OmegaConf.merge(env, {"layout": layout}, real_proxy_env if column == "real" else {})
+
+
+def evaluate_policy(
+    agent: str,
+    policy: Callable | None,
+    env_cfg: DictConfig,
+    column: str,
     trials: int,
     seed: int,
     plots_per_layout: int,
     run_dir: Path,
-    overrides: dict | None = None,
-    real_proxy: Mapping | None = None,
+    segnet_path: str | None = None,
+    reliance: Mapping | None = None,
 ) -> dict:
-    """``trials`` greedy trials of one checkpoint from episode seeds ``seed, seed + 1, ...`` in its own
-    env config updated with ``overrides`` or, given ``real_proxy`` (``{"env": {...}, "segnet": PATH}``,
-    see ``conf/real_proxy``), in the real proxy; writes trajectory plots; returns metrics and trials."""
-    actor, train_cfg = load_dqn(path)
-    env_cfg = OmegaConf.merge(train_cfg.env, overrides or {}, real_proxy["env"] if real_proxy else {})
-    split_env_config(env_cfg)
-    column = "real" if real_proxy else "sim"
+    """``trials`` episodes of ``policy`` (None: the scripted sub-goal follower) from episode seeds
+    ``seed, seed + 1, ...`` in ``env_cfg`` (a real-proxy config for ``column="real"``); writes
+    trajectory plots; returns metrics and trials. Given ``reliance`` (``max_distance_m``,
+    ``min_pixels``), also measures the policy's camera reliance (:class:`CameraReliance`)."""
     env_dict = OmegaConf.to_container(env_cfg, resolve=True)
-    segnet = None
-    if real_proxy and env_cfg.input == "semantic":
-        segnet, _ = load_segnet(real_proxy["segnet"])
-    env = make_real_proxy_env(env_dict, segnet) if real_proxy else make_env(env_dict)
+    segnet = load_segnet(segnet_path)[0] if segnet_path and env_cfg.input == "semantic" else None
+    env = make_real_proxy_env(env_dict, segnet) if column == "real" else make_env(env_dict)
     nav = base_env(env)
+    if policy is None:
+        policy = SubgoalFollower(nav.config.turn_deg / 2)
+    probe = CameraReliance(policy, env, **reliance) if reliance else None
     results, plotted = [], {}
-    seeds = range(seed, seed + trials)
     with torch.no_grad():
-        for episode_seed in tqdm(seeds, desc=f"evaluate {env_cfg.input} ({column})", unit="trial"):
-            trial = run_trial(env, actor, episode_seed)
+        for episode_seed in tqdm(range(seed, seed + trials), desc=f"evaluate {agent} ({column})", unit="trial"):
+            trial = run_trial(env, probe or policy, episode_seed)
             results.append(trial)
             layout = trial["layout"]
             if plotted.get(layout, 0) < plots_per_layout:
                 plotted[layout] = plotted.get(layout, 0) + 1
                 episode = nav.episode
                 outcome = "success" if trial["success"] else ("collision" if trial["collision"] else "timeout")
-                name = f"{agent_name(path)}_{column}_{layout}_seed{episode_seed}_{outcome}.png"
                 save_topdown(
-                    run_dir / "trajectories" / name,
+                    run_dir / "trajectories" / f"{agent}_{column}_{layout}_seed{episode_seed}_{outcome}.png",
                     episode.world.layout, robot_height=nav.config.robot_height, start=episode.start,
                     goal=episode.goal, path=episode.path, subgoals=episode.subgoals,
                     trajectory=np.asarray(trial["trajectory"])[:, :2], robot_radius=nav.config.robot_radius,
                 )  # fmt: skip
     env.close()
     layouts = sorted({t["layout"] for t in results})
-    return {
-        "checkpoint": str(path), "agent": agent_name(path), "input": env_cfg.input, "column": column,
-        "appearance": env_cfg.appearance, "segnet": str(real_proxy["segnet"]) if segnet is not None else None,
+    result = {
+        "agent": agent, "input": env_cfg.input, "column": column, "appearance": env_cfg.appearance,
+        "layouts": list(env_cfg.layout), "segnet": str(segnet_path) if segnet is not None else None,
         **summarize(results),
         "per_layout": {name: summarize([t for t in results if t["layout"] == name]) for name in layouts},
         "trials_detail": [{k: v for k, v in t.items() if k != "trajectory"} for t in results],
     }  # fmt: skip
+    if probe is not None:
+        changed = sum(probe.records)
+        result["camera_reliance"] = {"states": len(probe.records), "changed": changed, "share": probe.reliance,
+                                     "max_distance_m": probe.max_distance}  # fmt: skip
+    return result
+
+
+def evaluate_checkpoint(
+    path: str,
+    column: str,
+    trials: int,
+    seed: int,
+    plots_per_layout: int,
+    run_dir: Path,
+    homes: Mapping,
+    overrides: Mapping | None = None,
+    real_proxy: Mapping | None = None,
+    reliance: Mapping | None = None,
+) -> dict:
+    """One checkpoint in one column: its own env config updated with ``overrides`` in the column's
+    homes (``homes``: seen and unseen layout names); ``real`` needs ``real_proxy`` (``{"env": {...},
+    "segnet": PATH}``, see ``conf/real_proxy``). ``reliance`` as for :func:`evaluate_policy`."""
+    actor, train_cfg = load_dqn(path)
+    proxy_env = real_proxy["env"] if real_proxy else None
+    env_cfg = column_env(OmegaConf.merge(train_cfg.env, overrides or {}), column, homes, proxy_env)
+    segnet = real_proxy["segnet"] if column == "real" else None
+    result = evaluate_policy(agent_name(path), actor, env_cfg, column, trials, seed, plots_per_layout, run_dir,
+                             segnet, reliance)  # fmt: skip
+    return {"checkpoint": str(path), **result}
+
+
+def evaluate_baseline(
+    name: str, env: Mapping, column: str, trials: int, seed: int, plots_per_layout: int, run_dir: Path,
+    homes: Mapping, real_proxy: Mapping | None = None,
+) -> dict:  # fmt: skip
+    """A row without a checkpoint (``follower``: the scripted sub-goal follower, which never looks;
+    it drives with no camera rendered) in ``env`` with the column's homes."""
+    blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
+    env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
+    return {"checkpoint": None, **evaluate_policy(name, None, env_cfg, column, trials, seed, plots_per_layout, run_dir)}
 
 
 def success_interval(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
@@ -132,52 +191,74 @@ def _cells(result: dict | None, first: int | None) -> dict | None:
 
 
 def navigation_table(results: list[dict], real_trials: int | None = None, extra: bool = False) -> str:
-    """Markdown shaped like the paper's Table I: per agent, successes, average final distance to
-    the goal and collisions, each with a Sim. and a Real (proxy) column. ``real_trials`` counts only
-    the first that many real-proxy trials (the paper ran 10 real trials); ``extra`` adds the success
-    rate's Wilson 95 % interval, SPL and mean episode length."""
-    agents: dict[str, dict] = {}
+    """Markdown shaped like the paper's Table I: per agent (and baseline), successes, average final
+    distance to the goal and collisions (with unmapped clutter in brackets), each in a Seen, Unseen
+    and Real (proxy) column as far as evaluated. ``real_trials`` counts only the first that many
+    real-proxy trials (the paper ran 10 real trials); ``extra`` adds the success rate's Wilson 95 %
+    interval, SPL and mean episode length."""
+    rows: dict[str, dict] = {}
     for r in results:
-        agents.setdefault(r["checkpoint"], {})[r.get("column", "sim")] = r
+        rows.setdefault(r["checkpoint"] or r["agent"], {})[r["column"]] = r
+    columns = [c for c in COLUMNS if any(c in row for row in rows.values())]
     metrics = [("# of success trials", lambda s: f"{s['successes']}/{s['trials']}"),
                ("Avg. dist. to goal [m]", lambda s: f"{s['mean_final_distance_m']:.2f}"),
-               ("# of collisions", lambda s: str(s["collisions"]))]  # fmt: skip
+               ("# of collisions (clutter)", lambda s: f"{s['collisions']} ({s['clutter_collisions']})")]  # fmt: skip
     if extra:
         metrics += [
             ("success 95 % CI", lambda s: "{:.2f}-{:.2f}".format(*success_interval(s["successes"], s["trials"]))),
             ("SPL", lambda s: f"{s['spl']:.2f}"),
             ("mean steps", lambda s: f"{s['mean_episode_length']:.0f}"),
         ]
-    lines = [
-        "| Input | agent | " + " | ".join(f"{name} Sim. | {name} Real" for name, _ in metrics) + " |",
-        "|---|---|" + "---:|" * (2 * len(metrics)),
-    ]
-    for columns in agents.values():
-        sim, real = columns.get("sim"), _cells(columns.get("real"), real_trials)
-        first = next(iter(columns.values()))
-        row = [INPUT_NAMES.get(first["input"], first["input"]), first["agent"]]
-        for _, cell in metrics:
-            row += [cell(sim) if sim else "-", cell(real) if real else "-"]
-        lines.append("| " + " | ".join(row) + " |")
+    header = [f"{name} {COLUMN_TITLES[column]}" for name, _ in metrics for column in columns]
+    lines = ["| Input | agent | " + " | ".join(header) + " |", "|---|---|" + "---:|" * len(header)]
+    for row in rows.values():
+        cells = {column: _cells(row.get(column), real_trials if column == "real" else None) for column in columns}
+        first = next(iter(row.values()))
+        line = [INPUT_NAMES.get(first["input"], first["input"]), first["agent"]]
+        line += [cell(cells[column]) if cells[column] else "-" for _, cell in metrics for column in columns]
+        lines.append("| " + " | ".join(line) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def reliance_table(results: list[dict]) -> str:
+    """Markdown: per agent, the camera reliance measured on its seen-column trials."""
+    lines = ["| agent | input | states with clutter in view | action changes without it | camera reliance (95 % CI) |",
+             "|---|---|---:|---:|---:|"]  # fmt: skip
+    for r in results:
+        if "camera_reliance" in r:
+            c = r["camera_reliance"]
+            ci = "{:.2f}-{:.2f}".format(*success_interval(c["changed"], c["states"])) if c["states"] else "-"
+            share = f"{c['share']:.2f}" if c["states"] else "-"
+            lines.append(f"| {r['agent']} | {r['input']} | {c['states']} | {c['changed']} | {share} ({ci}) |")
     return "\n".join(lines) + "\n"
 
 
 def write_navigation(results: list[dict], run_dir: Path, trials: int, seed: int, real_trials: int | None = None) -> str:
-    """``navigation.json`` (one result, or a list) and ``navigation.md``; returns Table I. With
-    ``real_trials``, Table I's Real column counts the first ``real_trials`` real-proxy trials and a
-    second table gives every trial of both columns."""
+    """``navigation.json`` (one result, or a list), ``navigation.md`` and, where measured, the camera
+    reliance figure; returns Table I. With ``real_trials``, Table I's Real column counts the first
+    ``real_trials`` real-proxy trials and a second table gives every trial of every column."""
     seeds = f"held-out episode seeds {seed}..{seed + trials - 1}"
     write_text_atomic(run_dir / "navigation.json", json.dumps(results if len(results) > 1 else results[0], indent=2))
     table = navigation_table(results, real_trials)
-    real = real_trials is not None and any(r.get("column") == "real" for r in results)
-    if real:
-        header = (f"Table I: Sim. {trials} trials, Real (proxy) the first {min(real_trials, trials)} trials "
-                  f"(as the paper's 10 real runs); {seeds} in both columns (the real proxy's layout shifts change "
-                  "the start and goal each seed draws).\n\n")  # fmt: skip
-        full = navigation_table(results, extra=True)
-        table = header + table + f"\nEvery trial ({trials} per column, for statistics):\n\n" + full
+    layouts: dict[str, list[str]] = {}
+    for r in results:
+        layouts.setdefault(r["column"], r["layouts"])
+    homes = "; ".join(f"{COLUMN_TITLES[column]}: {', '.join(names)}" for column, names in layouts.items())
+    if real_trials is not None and any(r["column"] == "real" for r in results):
+        header = (f"Table I: {trials} trials per column, Real (proxy) the first {min(real_trials, trials)} "
+                  f"(as the paper's 10 real runs); {seeds} in every column (the real proxy's layout shifts change "
+                  f"the start and goal each seed draws). Homes: {homes}.\n\n")  # fmt: skip
+        table = header + table + f"\nEvery trial ({trials} per column, for statistics):\n\n"
+        table += navigation_table(results, extra=True)
     else:
-        table = f"Navigation: {trials} trials per agent, {seeds}.\n\n" + navigation_table(results, extra=True)
+        table = f"Navigation: {trials} trials per agent and column, {seeds}. Homes: {homes}.\n\n"
+        table += navigation_table(results, extra=True)
+    if any("camera_reliance" in r for r in results):
+        measured = [r for r in results if "camera_reliance" in r]
+        table += ("\nCamera reliance (seen homes): of the states with unmapped clutter in view nearer than "
+                  f"{measured[0]['camera_reliance']['max_distance_m']} m, the share whose greedy action changes "
+                  "when the same pose is rendered without the clutter.\n\n" + reliance_table(results))  # fmt: skip
+        save_reliance_figure(measured, run_dir / "camera_reliance.png")
     write_text_atomic(run_dir / "navigation.md", table)
     return table
 
@@ -187,9 +268,15 @@ def validate(cfg: DictConfig) -> None:
     require_positive_int(cfg.trials, "trials")
     require_positive_int(cfg.real_trials_in_table, "real_trials_in_table")
     require_positive_int(cfg.torch_threads, "torch_threads")
-    if cfg.seed < 0:
-        raise ConfigError(f"seed must be non-negative, got {cfg.seed}")
+    if isinstance(cfg.seed, bool) or not isinstance(cfg.seed, int) or cfg.seed < 0:
+        raise ConfigError(f"seed must be a non-negative integer, got {cfg.seed!r}")
     columns = require_choices(columns_of(cfg), COLUMNS, "columns (or env.appearance)")
+    if cfg.baselines:
+        require_choices(cfg.baselines, BASELINES, "baselines")
+    validate_homes(cfg.homes)
+    for key in ("max_distance_m", "min_pixels"):
+        if not require_number(cfg.reliance[key], f"reliance.{key}") > 0:
+            raise ConfigError(f"reliance.{key} must be positive, got {cfg.reliance[key]!r}")
     agents = {}
     for path in checkpoints_of(cfg):
         try:
@@ -197,11 +284,35 @@ def validate(cfg: DictConfig) -> None:
         except CheckpointError as err:
             raise ConfigError(f"checkpoint: {err}") from None
         agents[path] = OmegaConf.merge(train_cfg.env, env_overrides(cfg))
-        split_env_config(agents[path])
+        for column in columns:
+            split_env_config(column_env(agents[path], column, cfg.homes, cfg.real_proxy.env))
+        if "unseen" in columns:
+            require_unseen(train_cfg.env.layout, cfg.homes.unseen, path)
         require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), training_seeds(train_cfg, path))
     if "real" in columns:
         segnet_seeds = validate_real_proxy(cfg.real_proxy, agents)
         require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), segnet_seeds)
+
+
+def validate_homes(homes: DictConfig) -> None:
+    """``homes.seen`` and ``homes.unseen``: non-empty lists of loadable layouts."""
+    for key in ("seen", "unseen"):
+        if not isinstance(homes[key], ListConfig) or not homes[key]:
+            raise ConfigError(f"homes.{key} must be a non-empty list of layout names, got {homes[key]!r}")
+        for name in homes[key]:
+            try:
+                load_homes(name)
+            except LayoutError as err:
+                raise ConfigError(f"homes.{key}: {err}") from None
+
+
+def require_unseen(trained: list[str], unseen: list[str], path: str | Path) -> None:
+    """The unseen homes must be homes the agent never trained in (its training ``env.layout``)."""
+    trained_files = {resolve_scene_path(name).resolve() for name in trained}
+    shared = [name for name in unseen if resolve_scene_path(name).resolve() in trained_files]
+    if shared:
+        raise ConfigError(f"homes.unseen: {path} was trained in {shared}; the unseen split must hold homes no "
+                          f"training run used (its env.layout: {list(trained)})")  # fmt: skip
 
 
 def training_seeds(train_cfg: DictConfig, path: str | Path) -> dict[str, range]:
@@ -245,28 +356,31 @@ def checkpoints_of(cfg: DictConfig) -> list[str]:
 
 
 def columns_of(cfg: DictConfig) -> list[str]:
-    """``columns``, or the one column ``env.appearance=sim|real`` names on the command line."""
+    """``columns``, or the ones ``env.appearance=sim|real`` names on the command line (sim: the
+    seen and unseen homes; real: the real proxy)."""
     appearance = env_overrides(cfg).get("appearance")
-    return [appearance] if appearance else list(cfg.columns)
+    if appearance is None:
+        return list(cfg.columns)
+    if appearance == "sim":
+        return [c for c in cfg.columns if c != "real"]
+    return ["real"] if appearance == "real" else [appearance]
 
 
 def run(cfg: DictConfig, run_dir: Path) -> str:
     torch.set_num_threads(cfg.torch_threads)
     overrides = {k: v for k, v in env_overrides(cfg).items() if k != "appearance"}
     real_proxy = OmegaConf.to_container(cfg.real_proxy, resolve=True)
-    results = [
-        evaluate_checkpoint(
-            path,
-            cfg.trials,
-            cfg.seed,
-            cfg.trajectory_plots_per_layout,
-            run_dir,
-            overrides,
-            real_proxy if column == "real" else None,
-        )  # fmt: skip
-        for path in checkpoints_of(cfg)
-        for column in columns_of(cfg)
-    ]
+    homes = OmegaConf.to_container(cfg.homes, resolve=True)
+    reliance = OmegaConf.to_container(cfg.reliance, resolve=True)
+    plots = cfg.trajectory_plots_per_layout
+    results = []
+    for column in columns_of(cfg):
+        for path in checkpoints_of(cfg):
+            results.append(evaluate_checkpoint(path, column, cfg.trials, cfg.seed, plots, run_dir, homes, overrides,
+                                               real_proxy, reliance if column == "seen" else None))  # fmt: skip
+        for name in cfg.baselines or []:
+            results.append(evaluate_baseline(name, OmegaConf.merge(cfg.env, overrides), column, cfg.trials,
+                                             cfg.seed, plots, run_dir, homes, real_proxy))  # fmt: skip
     return write_navigation(results, run_dir, cfg.trials, cfg.seed, cfg.real_trials_in_table)
 
 

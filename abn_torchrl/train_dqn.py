@@ -34,7 +34,7 @@ from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import COLLECTORS, CollectorError, collect, make_collector, sync_weights
-from abn_torchrl.config import ConfigError, require_choices, require_positive_int
+from abn_torchrl.config import ConfigError, require_choices, require_number, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.envs.factory import split_env_config
@@ -64,6 +64,8 @@ def validate(cfg: DictConfig) -> None:
                 "target_update_interval", "eval_every_frames", "eval_episodes", "checkpoint_every_frames",
                 "torch_threads", "eps_frames"):  # fmt: skip
         require_positive_int(t[key], f"train.{key}")
+    for key in ("lr", "grad_clip", "soft_update_tau", "gamma", "eps_init", "eps_end", "learning_starts"):
+        require_number(t[key], f"train.{key}")
     for key in ("lr", "grad_clip", "soft_update_tau"):
         if not t[key] > 0:
             raise ConfigError(f"train.{key} must be positive, got {t[key]!r}")
@@ -85,6 +87,9 @@ def validate(cfg: DictConfig) -> None:
         validate_ray(t)
     if t.logger == "tensorboard" and importlib.util.find_spec("tensorboard") is None:
         raise ConfigError("train.logger=tensorboard needs the tensorboard package: pip install tensorboard")
+    for key in ("seed", "eval_seed"):
+        if isinstance(cfg[key], bool) or not isinstance(cfg[key], int):
+            raise ConfigError(f"{key} must be an integer, got {cfg[key]!r}")
     if cfg.seed < 0 or cfg.seed + t.frames + t.num_workers > cfg.eval_seed:
         raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - train.frames - train.num_workers]: "
                           f"training episode seeds (seed + frames done + worker) stay below eval_seed "

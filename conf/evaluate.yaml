@@ -1,13 +1,20 @@
-# python -m abn_torchrl.evaluate checkpoint=PATH [trials=50] [seed=S] [columns=[sim,real]] [env.appearance=sim|real]
+# python -m abn_torchrl.evaluate checkpoint=PATH [trials=50] [seed=S] [columns=[seen,unseen,real]] [env.appearance=sim|real]
 # Each checkpoint runs in its own env config (any env.* override on the command line replaces that key)
-# and in the real proxy (conf/real_proxy: held-out look, layout shifts, noisy sensors, SegNet semantics).
+# in the seen and the unseen homes (conf/homes), and in the real proxy (conf/real_proxy: held-out look,
+# layout shifts, noisy sensors, SegNet semantics) in the seen homes.
 defaults:
   - env: default
   - real_proxy: default
+  - homes: default
   - _self_
 
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
-columns: [sim, real]         # sim: the checkpoint's env; real: the real proxy. env.appearance=sim|real picks one
+baselines: [follower]        # rows without a checkpoint: follower = the scripted sub-goal follower (never looks)
+columns: [seen, unseen, real]  # seen / unseen homes in the sim look; real: the real proxy in the seen homes.
+                             # env.appearance=sim picks [seen, unseen], env.appearance=real picks [real]
+reliance:                    # camera reliance, on the seen column's trials: of the states with clutter in view
+  max_distance_m: 1.5        # nearer than this, the share whose greedy action changes when the same pose
+  min_pixels: 8              # is rendered without the clutter
 trials: 50                   # the paper's 50 simulated trials, per column
 real_trials_in_table: 10     # Table I's Real column counts the first 10 real-proxy trials (the paper's 10 real
                              # runs); navigation.md also gives every trial of both columns

@@ -8,10 +8,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer
 from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
+from abn_torchrl.envs.progress import PathProgress
 from abn_torchrl.planning import PlannerConfig
 from abn_torchrl.scene.appearance import get_appearance
-from abn_torchrl.scene.layout import Layout, load_layout
+from abn_torchrl.scene.homes import load_homes
+from abn_torchrl.scene.layout import Layout
 from abn_torchrl.scene.renderer import SENSORS, CameraConfig, HomeRenderer
 
 FORWARD, TURN_LEFT, TURN_RIGHT = 0, 1, 2
@@ -36,6 +39,9 @@ class HomeNavConfig:
     ``plan_on_nominal_layout``: with a randomised layout (``jitter_m``, ``jitter_deg``, ``swap_prob``),
     draw start, goal and RRT* path on the layout file's nominal furniture, as a robot planning on its
     map would, while collisions and rendering use the shifted furniture; the start is also free there.
+
+    ``clutter``: the unmapped obstacles added to each episode after planning (:class:`ClutterConfig`).
+    ``subgoal_track_radius``: how far from the path the robot's progress along it still counts.
     """
 
     layout: tuple[str, ...] = ("living_room",)
@@ -63,32 +69,52 @@ class HomeNavConfig:
     jitter_deg: float = 0.0
     swap_prob: float = 0.0
     plan_on_nominal_layout: bool = False
+    clutter: ClutterConfig = field(default_factory=ClutterConfig)
+    subgoal_track_radius: float = 1.0
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
         object.__setattr__(self, "layout", layouts)
         object.__setattr__(self, "sensors", (self.sensors,) if isinstance(self.sensors, str) else tuple(self.sensors))
         if isinstance(self.rewards, dict):
+            unknown = sorted(set(self.rewards) - {f.name for f in dataclasses.fields(Rewards)})
+            if unknown:
+                raise ValueError(f"rewards: unknown keys {unknown}")
+            for name, value in self.rewards.items():
+                if not _is_number(value):
+                    raise ValueError(f"rewards.{name} must be a number, got {value!r}")
             object.__setattr__(self, "rewards", Rewards(**self.rewards))
+        if isinstance(self.clutter, dict):
+            unknown = sorted(set(self.clutter) - {f.name for f in dataclasses.fields(ClutterConfig)})
+            if unknown:
+                raise ValueError(f"clutter: unknown keys {unknown}")
+            object.__setattr__(self, "clutter", ClutterConfig(**self.clutter))
         if not layouts:
             raise ValueError("layout: give at least one layout name")
         unknown = [s for s in self.sensors if s not in SENSORS]
-        if unknown or not self.sensors:
-            raise ValueError(f"sensors: unknown or empty {list(self.sensors)}; choose from {list(SENSORS)}")
+        if unknown:
+            raise ValueError(f"sensors: unknown {unknown}; choose from {list(SENSORS)} (none for a blind agent)")
         if not isinstance(self.image_size, int) or self.image_size <= 0:
             raise ValueError(f"image_size must be a positive integer, got {self.image_size!r}")
-        get_appearance(self.appearance)
+        try:
+            get_appearance(self.appearance)
+        except ValueError as err:
+            raise ValueError(f"appearance: {err}") from None
         positive = (
             "max_steps robot_radius robot_height forward_step turn_deg subgoal_radius goal_radius "
-            "subgoal_spacing planner_iterations planner_min_iterations planner_time_limit camera_height"
+            "subgoal_spacing planner_iterations planner_min_iterations planner_time_limit camera_height "
+            "subgoal_track_radius"
         )
         for name in positive.split():
-            if not getattr(self, name) > 0:
+            if not (_is_number(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
         for name in ("planning_margin", "min_goal_distance", "jitter_m", "jitter_deg"):
-            if getattr(self, name) < 0:
+            if not (_is_number(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ValueError(f"{name} must be non-negative, got {getattr(self, name)!r}")
-        if not 0 <= self.swap_prob <= 1:
+        for name in ("camera_pitch_deg", "camera_fov_deg"):
+            if not _is_number(getattr(self, name)):
+                raise ValueError(f"{name} must be a number, got {getattr(self, name)!r}")
+        if not (_is_number(self.swap_prob) and 0 <= self.swap_prob <= 1):
             raise ValueError(f"swap_prob must be in [0, 1], got {self.swap_prob}")
         if not isinstance(self.plan_on_nominal_layout, bool):
             raise ValueError(f"plan_on_nominal_layout must be true or false, got {self.plan_on_nominal_layout!r}")
@@ -126,6 +152,10 @@ class HomeNavConfig:
         )
 
 
+def _is_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
 def _wrap_angle(angle: float) -> float:
     """Wrap to (-pi, pi]."""
     wrapped = math.remainder(angle, 2 * math.pi)
@@ -147,15 +177,18 @@ class HomeNavCore:
 
     def __init__(self, config: HomeNavConfig, seed: int | None = None) -> None:
         self.config = cfg = config
-        self.layouts: list[Layout] = [load_layout(name) for name in cfg.layout]
+        self.homes: list[list[Layout]] = [load_homes(name) for name in cfg.layout]
+        self.layouts: list[Layout] = [layout for homes in self.homes for layout in homes]
         self._check_fixed_endpoints()
         self._worlds = {id(layout): World(layout, cfg.robot_height) for layout in self.layouts}
-        self.sampler = EpisodeSampler(cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner)
+        clutter = ClutterPlacer(cfg.clutter, cfg.robot_radius, cfg.robot_height) if cfg.clutter.enabled else None
+        self.sampler = EpisodeSampler(cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner, clutter)
         self.renderer = HomeRenderer(cfg.camera, get_appearance(cfg.appearance))
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]
         self._pose = np.zeros(3)
-        self.subgoal_index = 0
+        self.progress: PathProgress | None = None
+        self.collided_with_clutter = False
         self._steps = 0
         self.seed(seed)
 
@@ -181,13 +214,14 @@ class HomeNavCore:
         self._noise_rng = np.random.default_rng(self._rng.integers(2**63))
 
     def is_free(self, x: float, y: float) -> bool:
-        """Whether the robot footprint centred at (x, y) touches no furniture or wall."""
+        """Whether the robot footprint centred at (x, y) touches no furniture, clutter or wall."""
         return bool(self._world.clearance(np.array([x, y]))[0] >= self.config.robot_radius)
 
     def _new_worlds(self) -> tuple[World, World]:
         """The next episode's world and the world its start, goal and path are planned on."""
         cfg = self.config
-        layout = self.layouts[int(self._rng.integers(len(self.layouts)))]
+        homes = self.homes[int(self._rng.integers(len(self.homes)))]
+        layout = homes[int(self._rng.integers(len(homes)))] if len(homes) > 1 else homes[0]
         nominal = self._worlds[id(layout)]
         if not (cfg.jitter_m or cfg.jitter_deg or cfg.swap_prob):
             return nominal, nominal
@@ -199,10 +233,15 @@ class HomeNavCore:
         """Draw the next episode from the stream and return its first observation."""
         world, plan_world = self._new_worlds()
         self.episode = self.sampler.sample(world, self._rng, plan_world)
-        self._world = world
-        self.renderer.load(world.layout)
+        self._world = self.episode.world
+        self.renderer.load(self._world.layout)
         self._pose = np.array(self.episode.start, dtype=np.float64)
-        self.subgoal_index = 0
+        cfg = self.config
+        self.progress = PathProgress(
+            self.episode.path, self.episode.subgoals, cfg.subgoal_radius, cfg.subgoal_track_radius,
+            window_m=2 * cfg.subgoal_spacing,
+        )  # fmt: skip
+        self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)
 
@@ -222,6 +261,7 @@ class HomeNavCore:
             swept = np.linspace(self._pose[:2], target, n_checks)
             if (self._world.clearance(swept) < cfg.robot_radius).any():
                 collision = True
+                self.collided_with_clutter = bool((self._world.clutter_clearance(swept) < cfg.robot_radius).any())
                 reward += cfg.rewards.crash
             else:
                 self._pose[:2] = target
@@ -232,24 +272,26 @@ class HomeNavCore:
         success = False
         if not collision:
             success = math.dist(self._pose[:2], self.episode.goal) < cfg.goal_radius
-            last = len(self.episode.subgoals) - 1
-            while self.subgoal_index < last and self._subgoal_distance() < cfg.subgoal_radius:
-                self.subgoal_index += 1
-                reward += cfg.rewards.goal
+            reward += cfg.rewards.goal * self.progress.update(self._pose[:2])
             if success:
-                self.subgoal_index = last
+                self.progress.index = len(self.episode.subgoals) - 1
                 reward += cfg.rewards.goal
         self._steps += 1
         terminated = collision or success
         truncated = not terminated and self._steps >= cfg.max_steps
         return self._output(collision, success, reward, terminated, truncated)
 
+    @property
+    def subgoal_index(self) -> int:
+        """Index of the current sub-goal in ``episode.subgoals``."""
+        return self.progress.index
+
     def _subgoal_distance(self) -> float:
-        return math.dist(self._pose[:2], self.episode.subgoals[self.subgoal_index])
+        return math.dist(self._pose[:2], self.progress.subgoal)
 
     def subgoal(self) -> tuple[float, float]:
         """The current sub-goal as (angle relative to the heading, positive left; distance)."""
-        sx, sy = self.episode.subgoals[self.subgoal_index]
+        sx, sy = self.progress.subgoal
         x, y, yaw = self._pose
         return _wrap_angle(math.atan2(sy - y, sx - x) - yaw), math.hypot(sx - x, sy - y)
 

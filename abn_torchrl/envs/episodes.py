@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
+from abn_torchrl.envs.clutter import ClutterPlacer
 from abn_torchrl.planning import PathNotFound, PlannerConfig, plan_path, split_path
 from abn_torchrl.scene.geometry import ClearanceMap, Footprints
-from abn_torchrl.scene.layout import Layout
+from abn_torchrl.scene.layout import Furniture, Layout, items_footprints
 
 
 class World:
@@ -18,7 +20,18 @@ class World:
 
     def __init__(self, layout: Layout, robot_height: float) -> None:
         self.layout = layout
+        self.robot_height = robot_height
         self.footprints: Footprints = layout.footprints(height=robot_height)
+
+    def with_clutter(self, clutter: tuple[Furniture, ...]) -> World:
+        """This world with unmapped ``clutter`` added (collisions and pictures include it)."""
+        return World(dataclasses.replace(self.layout, clutter=clutter), self.robot_height) if clutter else self
+
+    def clutter_clearance(self, points: np.ndarray) -> np.ndarray:
+        """Distance from each point to the nearest clutter item (inf without clutter)."""
+        if not self.layout.clutter:
+            return np.full(len(np.asarray(points).reshape(-1, 2)), np.inf)
+        return items_footprints(self.layout.clutter, self.robot_height).clearance(points)
 
     @cached_property
     def clearance_map(self) -> ClearanceMap:
@@ -30,7 +43,10 @@ class World:
 
 @dataclass(frozen=True)
 class Episode:
-    """One navigation task: ``start`` (x, y, yaw), ``goal`` (x, y), RRT* ``path`` (N, 2) and ``subgoals`` (M, 2)."""
+    """One navigation task: ``start`` (x, y, yaw), ``goal`` (x, y), RRT* ``path`` (N, 2) and ``subgoals`` (M, 2).
+
+    ``world`` is where the robot drives and what it sees, clutter included; the path was planned
+    on the map without the clutter."""
 
     world: World
     start: tuple[float, float, float]
@@ -46,12 +62,16 @@ class EpisodeSampler:
 
     By default the map is the episode's world. Given ``plan_world`` (the map the robot believes,
     e.g. the nominal layout of a shifted world), start, goal and path come from that map, and a
-    start that is not free (``robot_radius``) in the episode's world is redrawn too."""
+    start that is not free (``robot_radius``) in the episode's world is redrawn too.
+
+    Given ``clutter``, each planned episode then gets its unmapped items; a draw for which no
+    valid clutter is found is redrawn."""
 
     robot_radius: float
     planning_margin: float
     min_goal_distance: float
     planner: PlannerConfig
+    clutter: ClutterPlacer | None = None
     max_tries: int = 20
 
     @property
@@ -83,6 +103,12 @@ class EpisodeSampler:
                 failures.append(str(err))
                 continue
             subgoals = split_path(path, self.planner.subgoal_spacing_m)
+            if self.clutter is not None:
+                items = self.clutter.place(world.layout, world.clearance_map, path, start, goal, rng)
+                if items is None:
+                    failures.append("no valid clutter for this path")
+                    continue
+                world = world.with_clutter(items)
             return Episode(world, tuple(map(float, start)), tuple(map(float, goal)), path, subgoals)
         raise RuntimeError(
             f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "

@@ -40,6 +40,7 @@ def trial_record(env: EnvBase, rollout: TensorDictBase, seed: int) -> dict:
         "layout": episode.world.layout.name,
         "success": bool(rollout["next", "success"][-1]),
         "collision": bool(rollout["next", "collision"].any()),
+        "clutter_collision": bool(rollout["next", "collision"].any()) and base_env(env).core.collided_with_clutter,
         "final_distance_m": float(rollout["next", "goal_distance"][-1]),
         "steps": len(rollout),
         "path_length_m": float(np.linalg.norm(np.diff(episode.path, axis=0), axis=1).sum()),
@@ -59,8 +60,8 @@ def run_trials(env: EnvBase, policy, seeds: Iterable[int]) -> list[dict]:
 
 
 def summarize(trials: list[dict]) -> dict:
-    """successes / N, mean final distance to the goal, collisions, SPL (Anderson et al. 2018, with
-    the RRT* path as the shortest path) and mean episode length."""
+    """successes / N, mean final distance to the goal, collisions (and how many with unmapped
+    clutter), SPL (Anderson et al. 2018, with the RRT* path as the shortest path) and mean episode length."""
     n = len(trials)
     spl = [t["success"] * t["path_length_m"] / max(t["path_length_m"], t["travelled_m"], 1e-9) for t in trials]
     return {
@@ -69,6 +70,7 @@ def summarize(trials: list[dict]) -> dict:
         "success_rate": sum(t["success"] for t in trials) / n if n else math.nan,
         "mean_final_distance_m": float(np.mean([t["final_distance_m"] for t in trials])) if n else math.nan,
         "collisions": sum(t["collision"] for t in trials),
+        "clutter_collisions": sum(t.get("clutter_collision", False) for t in trials),
         "spl": float(np.mean(spl)) if n else math.nan,
         "mean_episode_length": float(np.mean([t["steps"] for t in trials])) if n else math.nan,
     }

@@ -13,6 +13,8 @@ from torchrl.envs import Compose, TransformedEnv
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs.core import HomeNavConfig
 from abn_torchrl.envs.home_nav import HomeNavEnv
+from abn_torchrl.scene.homes import load_homes
+from abn_torchrl.scene.layout import LayoutError
 from abn_torchrl.transforms import INPUT_TYPES, SegmentationToImage, SegNetSegmentation, SelectInput, SubgoalEncoding
 
 TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors")
@@ -29,13 +31,18 @@ def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig
     if input_type not in INPUT_TYPES:
         raise ConfigError(f"env.input: unknown input type {input_type!r}; choose one of {list(INPUT_TYPES)}")
     extra = list(transform.pop("extra_sensors", None) or [])
-    options["sensors"] = tuple(dict.fromkeys([input_type, *extra]))
+    options["sensors"] = tuple(dict.fromkeys([*([] if input_type == "blind" else [input_type]), *extra]))
     try:
         config = HomeNavConfig(**options)
     except TypeError as err:
         raise ConfigError(f"env: {err}") from None
-    except ValueError as err:
+    except ValueError as err:  # the message starts with the key
         raise ConfigError(f"env.{err}") from None
+    for name in config.layout:
+        try:
+            load_homes(name)
+        except LayoutError as err:
+            raise ConfigError(f"env.layout: {err}") from None
     for key in ("subgoal_max_distance", "max_depth"):
         if key in transform and not transform[key] > 0:
             raise ConfigError(f"env.{key} must be positive, got {transform[key]!r}")
@@ -61,5 +68,5 @@ def make_env(
             steps.append(SegNetSegmentation(segnet))
         steps.append(SegmentationToImage(transform.get("semantic_encoding", "onehot")))
     steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0)))
-    steps.append(SelectInput(transform["input"], max_depth=transform.get("max_depth", 5.0)))
+    steps.append(SelectInput(transform["input"], max_depth=transform.get("max_depth", 5.0), image_size=config.image_size))
     return TransformedEnv(HomeNavEnv(seed=seed, **options), Compose(*steps))

@@ -1,5 +1,6 @@
-"""Logging helpers: reading torchrl's CSV logs back and plotting learning curves."""
+"""Logging helpers and result figures: torchrl's CSV logs, learning curves, camera reliance."""
 
 from abn_torchrl.record.curves import plot_learning_curves, read_csv_scalars, trim_csv_scalars
+from abn_torchrl.record.reliance import save_reliance_figure
 
-__all__ = ["plot_learning_curves", "read_csv_scalars", "trim_csv_scalars"]
+__all__ = ["plot_learning_curves", "read_csv_scalars", "save_reliance_figure", "trim_csv_scalars"]

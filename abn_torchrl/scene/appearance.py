@@ -8,6 +8,7 @@ noisy camera. Textures are generated here from seeds; nothing is downloaded.
 from __future__ import annotations
 
 from collections.abc import Callable
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -178,6 +179,13 @@ class Appearance:
     camera_noise: CameraNoise = field(default_factory=CameraNoise)
     depth_noise: DepthNoise = field(default_factory=DepthNoise)
     texture_seed: int = 0
+    palettes: dict[str, tuple[tuple[float, float, float], ...]] = field(default_factory=dict)
+
+    def palette_color(self, role: str, variant: int) -> tuple[float, float, float]:
+        """The colour of palette ``role`` for an item's ``variant``: a stable pick per (role, variant),
+        so the parts of one item get independent colours and the same item looks the same everywhere."""
+        palette = self.palettes[role]
+        return palette[zlib.crc32(f"{role}:{variant}".encode()) % len(palette)]
 
 
 SIM = Appearance(
@@ -204,6 +212,19 @@ SIM = Appearance(
     },
     ambient=(0.45, 0.45, 0.45),
     directional=(((0.3, 0.5, -1.0), (0.65, 0.65, 0.62)),),
+    palettes={
+        "cardboard": ((0.72, 0.55, 0.34), (0.64, 0.48, 0.30), (0.80, 0.66, 0.45), (0.90, 0.88, 0.84)),
+        "tape": ((0.85, 0.75, 0.50), (0.70, 0.62, 0.45), (0.30, 0.45, 0.75)),
+        "basket": ((0.85, 0.85, 0.82), (0.30, 0.55, 0.75), (0.75, 0.60, 0.40), (0.35, 0.35, 0.38)),
+        "clothing": ((0.80, 0.20, 0.25), (0.25, 0.30, 0.60), (0.90, 0.90, 0.90), (0.40, 0.60, 0.35)),
+        "suitcase": ((0.15, 0.15, 0.18), (0.55, 0.10, 0.12), (0.15, 0.35, 0.60), (0.65, 0.65, 0.70)),
+        "handle": ((0.20, 0.20, 0.22), (0.55, 0.56, 0.58)),
+        "chair_paint": ((0.62, 0.45, 0.28), (0.90, 0.90, 0.88), (0.15, 0.15, 0.15), (0.30, 0.50, 0.45)),
+        "shirt": ((0.80, 0.25, 0.20), (0.20, 0.40, 0.70), (0.95, 0.95, 0.92), (0.30, 0.55, 0.30), (0.90, 0.75, 0.25)),
+        "trousers": ((0.15, 0.20, 0.35), (0.25, 0.25, 0.25), (0.55, 0.45, 0.35), (0.10, 0.10, 0.12)),
+        "skin": ((0.93, 0.78, 0.65), (0.78, 0.58, 0.42), (0.55, 0.38, 0.26), (0.36, 0.24, 0.16)),
+        "hair": ((0.10, 0.08, 0.06), (0.35, 0.22, 0.12), (0.75, 0.60, 0.35), (0.55, 0.55, 0.55)),
+    },
 )
 
 REAL = Appearance(
@@ -234,6 +255,19 @@ REAL = Appearance(
     camera_noise=CameraNoise(exposure=0.9, gain=(1.08, 1.0, 0.88), blur_sigma_px=0.7, noise_std=0.03, vignette=0.3),
     depth_noise=DepthNoise(std_per_m2=0.006, max_range_m=6.0, edge_dropout_m=0.25),
     texture_seed=1,
+    palettes={
+        "cardboard": ((0.60, 0.45, 0.30), (0.78, 0.62, 0.42), (0.52, 0.40, 0.28)),
+        "tape": ((0.90, 0.85, 0.70), (0.75, 0.20, 0.15)),
+        "basket": ((0.95, 0.95, 0.95), (0.60, 0.30, 0.55), (0.55, 0.45, 0.30), (0.20, 0.45, 0.35)),
+        "clothing": ((0.95, 0.60, 0.20), (0.50, 0.50, 0.75), (0.20, 0.20, 0.22), (0.85, 0.40, 0.55)),
+        "suitcase": ((0.80, 0.60, 0.20), (0.25, 0.25, 0.30), (0.40, 0.15, 0.40), (0.85, 0.85, 0.88)),
+        "handle": ((0.10, 0.10, 0.10), (0.70, 0.70, 0.72)),
+        "chair_paint": ((0.80, 0.68, 0.50), (0.55, 0.15, 0.15), (0.25, 0.30, 0.45), (0.95, 0.95, 0.95)),
+        "shirt": ((0.15, 0.15, 0.18), (0.60, 0.75, 0.85), (0.70, 0.30, 0.50), (0.85, 0.80, 0.70), (0.25, 0.45, 0.25)),
+        "trousers": ((0.30, 0.35, 0.50), (0.50, 0.40, 0.30), (0.20, 0.20, 0.20), (0.70, 0.65, 0.55)),
+        "skin": ((0.90, 0.74, 0.62), (0.70, 0.50, 0.36), (0.48, 0.32, 0.22), (0.30, 0.20, 0.14)),
+        "hair": ((0.05, 0.05, 0.05), (0.45, 0.30, 0.15), (0.85, 0.75, 0.50), (0.70, 0.70, 0.70)),
+    },
 )
 
 APPEARANCES = {appearance.name: appearance for appearance in (SIM, REAL)}

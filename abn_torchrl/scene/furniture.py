@@ -37,23 +37,23 @@ class Part:
         return self.center[2] - self.half[2], self.center[2] + self.half[2]
 
 
-def _box(cx: float, cy: float, z0: float, z1: float, hx: float, hy: float, material: str) -> Part:
+def box_part(cx: float, cy: float, z0: float, z1: float, hx: float, hy: float, material: str) -> Part:
     return Part("box", (cx, cy, (z0 + z1) / 2), (hx, hy, (z1 - z0) / 2), material)
 
 
 def _legs(lx: float, ly: float, z1: float, leg: float, material: str) -> list[Part]:
     inset_x, inset_y = lx / 2 - leg, ly / 2 - leg
-    return [_box(sx * inset_x, sy * inset_y, 0.0, z1, leg, leg, material) for sx in (-1, 1) for sy in (-1, 1)]
+    return [box_part(sx * inset_x, sy * inset_y, 0.0, z1, leg, leg, material) for sx in (-1, 1) for sy in (-1, 1)]
 
 
 def sofa(lx: float, ly: float, h: float) -> list[Part]:
     seat_h, arm = 0.45 * h, 0.12 * lx
     return [
-        _box(0, 0.1 * ly, 0.05, seat_h, lx / 2 - arm, 0.4 * ly, "fabric"),
-        _box(0, -0.4 * ly, 0.05, h, lx / 2, 0.1 * ly, "fabric"),
-        _box(-lx / 2 + arm / 2, 0.05 * ly, 0.05, 0.7 * h, arm / 2, 0.45 * ly, "fabric"),
-        _box(lx / 2 - arm / 2, 0.05 * ly, 0.05, 0.7 * h, arm / 2, 0.45 * ly, "fabric"),
-        _box(0, 0, 0.0, 0.05, lx / 2 - 0.03, ly / 2 - 0.03, "dark_wood"),
+        box_part(0, 0.1 * ly, 0.05, seat_h, lx / 2 - arm, 0.4 * ly, "fabric"),
+        box_part(0, -0.4 * ly, 0.05, h, lx / 2, 0.1 * ly, "fabric"),
+        box_part(-lx / 2 + arm / 2, 0.05 * ly, 0.05, 0.7 * h, arm / 2, 0.45 * ly, "fabric"),
+        box_part(lx / 2 - arm / 2, 0.05 * ly, 0.05, 0.7 * h, arm / 2, 0.45 * ly, "fabric"),
+        box_part(0, 0, 0.0, 0.05, lx / 2 - 0.03, ly / 2 - 0.03, "dark_wood"),
     ]
 
 
@@ -63,82 +63,82 @@ def armchair(lx: float, ly: float, h: float) -> list[Part]:
 
 def table(lx: float, ly: float, h: float) -> list[Part]:
     top = 0.04
-    return [_box(0, 0, h - top, h, lx / 2, ly / 2, "wood"), *_legs(lx, ly, h - top, 0.035, "wood")]
+    return [box_part(0, 0, h - top, h, lx / 2, ly / 2, "wood"), *_legs(lx, ly, h - top, 0.035, "wood")]
 
 
 def coffee_table(lx: float, ly: float, h: float) -> list[Part]:
     return [
-        _box(0, 0, h - 0.05, h, lx / 2, ly / 2, "glass"),
-        _box(0, 0, 0.1, 0.13, lx / 2 - 0.05, ly / 2 - 0.05, "dark_wood"),
+        box_part(0, 0, h - 0.05, h, lx / 2, ly / 2, "glass"),
+        box_part(0, 0, 0.1, 0.13, lx / 2 - 0.05, ly / 2 - 0.05, "dark_wood"),
         *_legs(lx, ly, h - 0.05, 0.03, "metal"),
     ]
 
 
 def desk(lx: float, ly: float, h: float) -> list[Part]:
     return [
-        _box(0, 0, h - 0.04, h, lx / 2, ly / 2, "wood"),
-        _box(lx / 2 - 0.2, 0, 0.0, h - 0.04, 0.2, ly / 2 - 0.02, "wood"),
-        _box(-lx / 2 + 0.03, 0, 0.0, h - 0.04, 0.03, ly / 2 - 0.02, "wood"),
+        box_part(0, 0, h - 0.04, h, lx / 2, ly / 2, "wood"),
+        box_part(lx / 2 - 0.2, 0, 0.0, h - 0.04, 0.2, ly / 2 - 0.02, "wood"),
+        box_part(-lx / 2 + 0.03, 0, 0.0, h - 0.04, 0.03, ly / 2 - 0.02, "wood"),
     ]
 
 
-def chair(lx: float, ly: float, h: float) -> list[Part]:
+def chair(lx: float, ly: float, h: float, material: str = "wood") -> list[Part]:
     seat = 0.46
     return [
-        _box(0, 0, seat - 0.04, seat, lx / 2, ly / 2, "wood"),
-        _box(0, -ly / 2 + 0.02, seat, h, lx / 2, 0.02, "wood"),
-        *_legs(lx, ly, seat - 0.04, 0.02, "wood"),
+        box_part(0, 0, seat - 0.04, seat, lx / 2, ly / 2, material),
+        box_part(0, -ly / 2 + 0.02, seat, h, lx / 2, 0.02, material),
+        *_legs(lx, ly, seat - 0.04, 0.02, material),
     ]
 
 
 def shelf(lx: float, ly: float, h: float) -> list[Part]:
     side = 0.02
     parts = [
-        _box(-lx / 2 + side, 0, 0, h, side, ly / 2, "wood"),
-        _box(lx / 2 - side, 0, 0, h, side, ly / 2, "wood"),
-        _box(0, -ly / 2 + 0.01, 0, h, lx / 2, 0.01, "dark_wood"),
+        box_part(-lx / 2 + side, 0, 0, h, side, ly / 2, "wood"),
+        box_part(lx / 2 - side, 0, 0, h, side, ly / 2, "wood"),
+        box_part(0, -ly / 2 + 0.01, 0, h, lx / 2, 0.01, "dark_wood"),
     ]
     n_boards = max(2, int(h / 0.35))
     for i in range(n_boards + 1):
         z = i * (h - side) / n_boards
-        parts.append(_box(0, 0, z, z + side, lx / 2 - side, ly / 2, "wood"))
+        parts.append(box_part(0, 0, z, z + side, lx / 2 - side, ly / 2, "wood"))
     for i in range(n_boards):
         z = i * (h - side) / n_boards + side
-        parts.append(_box(-lx / 6, 0.05 * ly, z, z + 0.22, lx / 4, 0.35 * ly, "books"))
+        parts.append(box_part(-lx / 6, 0.05 * ly, z, z + 0.22, lx / 4, 0.35 * ly, "books"))
     return parts
 
 
 def bed(lx: float, ly: float, h: float) -> list[Part]:
     frame_h = 0.3
     return [
-        _box(0, 0, 0.0, frame_h, lx / 2, ly / 2, "dark_wood"),
-        _box(0.03 * lx, 0, frame_h, 0.5, 0.47 * lx, ly / 2 - 0.03, "bedding"),
-        _box(-lx / 2 + 0.03, 0, 0.0, h, 0.03, ly / 2, "dark_wood"),
-        _box(-lx / 2 + 0.2, 0, 0.5, 0.6, 0.12, 0.35 * ly, "fabric"),
+        box_part(0, 0, 0.0, frame_h, lx / 2, ly / 2, "dark_wood"),
+        box_part(0.03 * lx, 0, frame_h, 0.5, 0.47 * lx, ly / 2 - 0.03, "bedding"),
+        box_part(-lx / 2 + 0.03, 0, 0.0, h, 0.03, ly / 2, "dark_wood"),
+        box_part(-lx / 2 + 0.2, 0, 0.5, 0.6, 0.12, 0.35 * ly, "fabric"),
     ]
 
 
 def tv_stand(lx: float, ly: float, h: float) -> list[Part]:
     cabinet_h = 0.45
     return [
-        _box(0, 0, 0.0, cabinet_h, lx / 2, ly / 2, "dark_wood"),
-        _box(0, 0, cabinet_h, cabinet_h + 0.05, 0.08, 0.08, "metal"),
-        _box(0, 0, cabinet_h + 0.05, h, 0.4 * lx, 0.025, "screen"),
+        box_part(0, 0, 0.0, cabinet_h, lx / 2, ly / 2, "dark_wood"),
+        box_part(0, 0, cabinet_h, cabinet_h + 0.05, 0.08, 0.08, "metal"),
+        box_part(0, 0, cabinet_h + 0.05, h, 0.4 * lx, 0.025, "screen"),
     ]
 
 
 def wardrobe(lx: float, ly: float, h: float) -> list[Part]:
     return [
-        _box(0, 0, 0.0, h, lx / 2, ly / 2, "wood"),
-        _box(0.05, ly / 2 + 0.01, 0.9, 1.1, 0.015, 0.01, "metal"),
-        _box(-0.05, ly / 2 + 0.01, 0.9, 1.1, 0.015, 0.01, "metal"),
+        box_part(0, 0, 0.0, h, lx / 2, ly / 2, "wood"),
+        box_part(0.05, ly / 2 + 0.01, 0.9, 1.1, 0.015, 0.01, "metal"),
+        box_part(-0.05, ly / 2 + 0.01, 0.9, 1.1, 0.015, 0.01, "metal"),
     ]
 
 
 def cabinet(lx: float, ly: float, h: float) -> list[Part]:
     return [
-        _box(0, 0, 0.0, h, lx / 2, ly / 2, "dark_wood"),
-        _box(0, ly / 2 + 0.01, 0.7 * h, 0.75 * h, 0.1, 0.01, "metal"),
+        box_part(0, 0, 0.0, h, lx / 2, ly / 2, "dark_wood"),
+        box_part(0, ly / 2 + 0.01, 0.7 * h, 0.75 * h, 0.1, 0.01, "metal"),
     ]
 
 

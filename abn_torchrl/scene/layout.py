@@ -11,6 +11,7 @@ import numpy as np
 import yaml
 
 from abn_torchrl.config import CONF_DIR
+from abn_torchrl.scene.clutter import CLUTTER_KINDS
 from abn_torchrl.scene.furniture import KINDS, Part, furniture_parts
 from abn_torchrl.scene.geometry import Footprints, rect_corners, rects_overlap
 
@@ -20,14 +21,18 @@ DOOR_HEIGHT = 2.05
 
 @dataclass(frozen=True)
 class Furniture:
-    """One furniture item: ``kind`` placed at ``position`` (x, y) with ``yaw`` (rad) and bounding ``size``."""
+    """One item: ``kind`` (a furniture or clutter kind) placed at ``position`` (x, y) with ``yaw``
+    (rad) and bounding ``size``; ``variant`` picks its colours from the appearance's palettes."""
 
     kind: str
     position: tuple[float, float]
     yaw: float
     size: tuple[float, float, float]
+    variant: int = 0
 
     def parts(self) -> list[Part]:
+        if self.kind in CLUTTER_KINDS:
+            return CLUTTER_KINDS[self.kind].parts(*self.size)
         return furniture_parts(self.kind, self.size)
 
     @property
@@ -71,6 +76,8 @@ class Layout:
     """A home: a rectangular room ``[0, size_x] x [0, size_y]`` with walls and furniture.
 
     ``start`` (x, y, yaw) and ``goal`` (x, y) fix the episode when given; otherwise both are sampled.
+    ``clutter`` holds the episode's unmapped items: rendered and collided with like furniture, but
+    on no layout file and not in the planner's map (:meth:`mapped` drops them).
     """
 
     name: str
@@ -81,6 +88,7 @@ class Layout:
     furniture: tuple[Furniture, ...] = ()
     start: tuple[float, float, float] | None = None
     goal: tuple[float, float] | None = None
+    clutter: tuple[Furniture, ...] = ()
     source: str = field(default="", compare=False)
 
     @property
@@ -105,26 +113,15 @@ class Layout:
                 boxes.append(wall.piece(a, b, DOOR_HEIGHT, h))
         return boxes
 
-    def footprints(self, height: float) -> Footprints:
-        """Footprints of every wall piece and furniture part that reaches below ``height`` metres."""
-        rects = [box.rect for box in self.wall_boxes() if box.z0 < height]
-        circles = []
-        for item in self.furniture:
-            cos, sin = math.cos(item.yaw), math.sin(item.yaw)
-            for part in item.parts():
-                if part.z_range[0] >= height:
-                    continue
-                px, py, _ = part.center
-                cx = item.position[0] + cos * px - sin * py
-                cy = item.position[1] + sin * px + cos * py
-                if part.shape == "box":
-                    rects.append((cx, cy, part.half[0], part.half[1], item.yaw))
-                else:
-                    circles.append((cx, cy, part.half[0]))
-        return Footprints(
-            rects=np.asarray(rects, dtype=np.float64).reshape(-1, 5),
-            circles=np.asarray(circles, dtype=np.float64).reshape(-1, 3),
-        )
+    def mapped(self) -> Layout:
+        """The home as its map knows it: without the clutter."""
+        return dataclasses.replace(self, clutter=()) if self.clutter else self
+
+    def footprints(self, height: float, clutter: bool = True) -> Footprints:
+        """Footprints of every wall piece, furniture and (unless ``clutter`` is false) clutter part
+        that reaches below ``height`` metres."""
+        walls = [box.rect for box in self.wall_boxes() if box.z0 < height]
+        return items_footprints(self.furniture + (self.clutter if clutter else ()), height, walls)
 
     def randomized(self, rng: np.random.Generator, jitter_m: float, jitter_yaw: float, swap_prob: float) -> Layout:
         """A copy with furniture swapped (same kind, with probability ``swap_prob`` per pair) and
@@ -138,7 +135,7 @@ class Layout:
             placed = [candidates.get(j, item) for j, item in enumerate(items)]
             for i, item in candidates.items():
                 others = walls + [o.rect for j, o in enumerate(placed) if j != i]
-                if not _inside_room(item, self.size) or any(rects_overlap(item.rect, o) for o in others):
+                if not inside_room(item, self.size) or any(rects_overlap(item.rect, o) for o in others):
                     return False
             return True
 
@@ -165,7 +162,28 @@ class Layout:
         return dataclasses.replace(self, furniture=tuple(items))
 
 
-def _inside_room(item: Furniture, size: tuple[float, float]) -> bool:
+def items_footprints(items: tuple[Furniture, ...], height: float, rects: list | None = None) -> Footprints:
+    """Footprints of the parts of ``items`` that reach below ``height`` metres, after ``rects``."""
+    rects, circles = list(rects or []), []
+    for item in items:
+        cos, sin = math.cos(item.yaw), math.sin(item.yaw)
+        for part in item.parts():
+            if part.z_range[0] >= height:
+                continue
+            px, py, _ = part.center
+            cx = item.position[0] + cos * px - sin * py
+            cy = item.position[1] + sin * px + cos * py
+            if part.shape == "box":
+                rects.append((cx, cy, part.half[0], part.half[1], item.yaw))
+            else:
+                circles.append((cx, cy, part.half[0]))
+    return Footprints(
+        rects=np.asarray(rects, dtype=np.float64).reshape(-1, 5),
+        circles=np.asarray(circles, dtype=np.float64).reshape(-1, 3),
+    )
+
+
+def inside_room(item: Furniture, size: tuple[float, float]) -> bool:
     corners = rect_corners(*item.rect)
     return bool(
         (corners >= -1e-9).all() and (corners[:, 0] <= size[0] + 1e-9).all() and (corners[:, 1] <= size[1] + 1e-9).all()
@@ -176,22 +194,49 @@ class LayoutError(ValueError):
     """A layout file that does not describe a valid home."""
 
 
-def available_layouts() -> list[str]:
-    """Names of the layouts shipped in ``conf/scene/``."""
+def available_scenes() -> list[str]:
+    """Names of every scene file shipped in ``conf/scene/``: layouts and generators of homes."""
     return sorted(path.stem for path in SCENE_DIR.glob("*.yaml"))
 
 
-def load_layout(name_or_path: str | Path) -> Layout:
-    """Load and validate a layout by shipped name (``"living_room"``) or by YAML path."""
+def available_layouts() -> list[str]:
+    """Names of the hand-made layouts shipped in ``conf/scene/`` (one home each; no generators)."""
+    return [name for name in available_scenes() if not _is_generator(SCENE_DIR / f"{name}.yaml")]
+
+
+def _is_generator(path: Path) -> bool:
+    with open(path) as f:
+        return any(line.startswith("generator:") for line in f)
+
+
+def resolve_scene_path(name_or_path: str | Path) -> Path:
+    """The file of a shipped scene name (``"living_room"``) or a YAML path; it must exist."""
     path = Path(name_or_path)
     if path.suffix not in (".yaml", ".yml"):
         path = SCENE_DIR / f"{name_or_path}.yaml"
         if not path.is_file():
-            raise LayoutError(f"unknown layout {str(name_or_path)!r}; shipped layouts: {available_layouts()}")
+            raise LayoutError(f"unknown layout {str(name_or_path)!r}; shipped: {available_scenes()}")
     if not path.is_file():
         raise LayoutError(f"layout file {path} does not exist")
-    with open(path) as f:
-        data = yaml.safe_load(f)
+    return path
+
+
+def read_scene_file(name_or_path: str | Path) -> tuple[dict, Path]:
+    """The parsed YAML of a scene file, by shipped name (``"living_room"``) or path, and its path."""
+    path = resolve_scene_path(name_or_path)
+    try:
+        with open(path) as f:
+            data = yaml.safe_load(f)
+    except yaml.YAMLError as err:
+        raise LayoutError(f"{path}: not valid YAML ({str(err).splitlines()[0]})") from None
+    return data, path
+
+
+def load_layout(name_or_path: str | Path) -> Layout:
+    """Load and validate a layout by shipped name (``"living_room"``) or by YAML path."""
+    data, path = read_scene_file(name_or_path)
+    if isinstance(data, dict) and "generator" in data:
+        raise LayoutError(f"{path} is a generator of homes, not one layout: load it with load_homes()")
     return parse_layout(data, source=str(path))
 
 
@@ -222,6 +267,8 @@ def parse_layout(data: dict, source: str = "<dict>") -> Layout:
 
     walls = []
     for i, entry in enumerate(data.get("walls") or []):
+        if not isinstance(entry, dict):
+            raise fail(f"walls[{i}] must be a mapping with 'start', 'end' and optional 'doors', got {entry!r}")
         try:
             wall = Wall(
                 start=tuple(map(float, entry["start"])),
@@ -231,6 +278,8 @@ def parse_layout(data: dict, source: str = "<dict>") -> Layout:
             )
         except KeyError as err:
             raise fail(f"walls[{i}] needs {err.args[0]!r}") from None
+        except (TypeError, ValueError) as err:
+            raise fail(f"walls[{i}]: points and doors must be numbers ({err})") from None
         if not (inside(*wall.start) and inside(*wall.end)) or wall.length <= 0:
             raise fail(f"walls[{i}] from {wall.start} to {wall.end} is not a segment inside the room {size}")
         for a, b in wall.doors:
@@ -240,6 +289,8 @@ def parse_layout(data: dict, source: str = "<dict>") -> Layout:
 
     furniture = []
     for i, entry in enumerate(data.get("furniture") or []):
+        if not isinstance(entry, dict):
+            raise fail(f"furniture[{i}] must be a mapping with 'kind', 'position' and 'size', got {entry!r}")
         kind = entry.get("kind")
         if kind not in KINDS:
             raise fail(f"furniture[{i}] has unknown kind {kind!r}; known kinds: {sorted(KINDS)}")
@@ -252,9 +303,11 @@ def parse_layout(data: dict, source: str = "<dict>") -> Layout:
             )
         except KeyError as err:
             raise fail(f"furniture[{i}] ({kind}) needs {err.args[0]!r}") from None
+        except (TypeError, ValueError) as err:
+            raise fail(f"furniture[{i}] ({kind}): position, yaw_deg and size must be numbers ({err})") from None
         if len(item.size) != 3 or min(item.size) <= 0:
             raise fail(f"furniture[{i}] ({kind}) size must be three positive numbers, got {entry['size']}")
-        if not _inside_room(item, size):
+        if not inside_room(item, size):
             raise fail(f"furniture[{i}] ({kind}) at {item.position} extends outside the room {size}")
         furniture.append(item)
 
@@ -284,7 +337,10 @@ def parse_layout(data: dict, source: str = "<dict>") -> Layout:
 def _point(data: dict, key: str, n: int, fail) -> tuple | None:
     if data.get(key) is None:
         return None
-    values = tuple(float(v) for v in data[key])
+    try:
+        values = tuple(float(v) for v in data[key])
+    except (TypeError, ValueError):
+        raise fail(f"'{key}' must be {n} numbers, got {data[key]!r}") from None
     if len(values) != n:
         raise fail(f"'{key}' must have {n} numbers, got {data[key]}")
     if n == 3:

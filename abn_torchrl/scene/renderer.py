@@ -2,16 +2,18 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import math
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
 import sapien
 
 from abn_torchrl.scene.appearance import Appearance, Surface, apply_camera_noise, apply_depth_noise
-from abn_torchrl.scene.layout import Layout
+from abn_torchrl.scene.layout import Furniture, Layout
 
 FLOOR, WALL, FURNITURE = 0, 1, 2
 SEMANTIC_CLASSES = ("floor", "wall", "furniture")
@@ -91,7 +93,7 @@ class HomeRenderer:
 
     The SAPIEN scene and camera live as long as this object; :meth:`load` swaps the layout by
     rebuilding the actors in place (milliseconds), avoiding the seconds-long first render of a new
-    scene. Semantic ids come from a lookup table from entity id to class filled while building.
+    scene; clutter items are entities of their own, replaced without touching the home. Semantic ids come from a lookup table from entity id to class filled while building.
     """
 
     def __init__(self, camera: CameraConfig, appearance: Appearance) -> None:
@@ -103,8 +105,12 @@ class HomeRenderer:
         render_device()
         self.scene = sapien.Scene()
         self._materials = {role: self._make_material(surface) for role, surface in appearance.surfaces.items()}
+        self._palette_materials: dict[tuple[float, float, float], sapien.render.RenderMaterial] = {}
         self._lights: list = []
         self._entities: list[sapien.Entity] = []
+        self._clutter_entities: list[sapien.Entity] = []
+        self._mapped: Layout | None = None
+        self._clutter: tuple[Furniture, ...] = ()
         self._class_of_id = np.full(1, WALL, dtype=np.uint8)  # id 0 (background) counts as wall
         self.layout: Layout | None = None
         self.camera = self.scene.add_camera(
@@ -121,7 +127,7 @@ class HomeRenderer:
             material.base_color_texture = sapien.render.RenderTexture2D(pixels, "R8G8B8A8Unorm", srgb=True)
         return material
 
-    def _add_entity(self, name: str, semantic: int, shapes: list, pose: sapien.Pose) -> None:
+    def _add_entity(self, name: str, semantic: int, shapes: list, pose: sapien.Pose) -> sapien.Entity:
         entity = sapien.Entity()
         entity.set_name(name)
         body = sapien.render.RenderBodyComponent()
@@ -130,23 +136,77 @@ class HomeRenderer:
         entity.add_component(body)
         entity.set_pose(pose)
         self.scene.add_entity(entity)
-        self._entities.append(entity)
         if entity.per_scene_id >= len(self._class_of_id):
             grown = np.full(2 * entity.per_scene_id + 1, WALL, dtype=np.uint8)
             grown[: len(self._class_of_id)] = self._class_of_id
             self._class_of_id = grown
         self._class_of_id[entity.per_scene_id] = semantic
+        return entity
 
-    def _box(self, half: np.ndarray, role: str, local: sapien.Pose) -> sapien.render.RenderShape:
-        surface = self.appearance.surfaces[role]
-        shape = sapien.render.RenderShapeTriangleMesh(*_box_mesh(half, surface.tile_m), self._materials[role])
+    def _material(self, role: str, variant: int) -> sapien.render.RenderMaterial:
+        """The material of ``role``: the appearance's surface, or for a palette role the colour the
+        item's ``variant`` picks (made once per colour)."""
+        if role not in self.appearance.palettes:
+            return self._materials[role]
+        color = self.appearance.palette_color(role, variant)
+        if color not in self._palette_materials:
+            self._palette_materials[color] = self._make_material(Surface(color, roughness=0.7))
+        return self._palette_materials[color]
+
+    def _box(self, half: np.ndarray, role: str, local: sapien.Pose, variant: int = 0) -> sapien.render.RenderShape:
+        tile_m = self.appearance.surfaces[role].tile_m if role in self.appearance.surfaces else 1.0
+        shape = sapien.render.RenderShapeTriangleMesh(*_box_mesh(half, tile_m), self._material(role, variant))
         shape.local_pose = local
         return shape
 
     def load(self, layout: Layout) -> None:
-        """Make ``layout`` the scene's content (no-op if it already is)."""
+        """Make ``layout`` the scene's content. Only what changed is rebuilt: a new episode's clutter
+        in the same home replaces the clutter entities alone."""
         if layout == self.layout:
             return
+        if layout.mapped() != self._mapped:
+            self._build_home(layout.mapped())
+            self._set_clutter(())
+        if layout.clutter != self._clutter:
+            self._set_clutter(layout.clutter)
+        self.layout = layout
+
+    @property
+    def clutter_entity_ids(self) -> tuple[int, ...]:
+        """Per-scene entity ids of the clutter items, in ``layout.clutter`` order (the segmentation's
+        channel 1 holds them), for finding each item's pixels."""
+        return tuple(entity.per_scene_id for entity in self._clutter_entities)
+
+    @contextlib.contextmanager
+    def clutter_hidden(self, indices: Iterable[int] | None = None):
+        """Render as if the clutter items ``indices`` (all by default) were not there: they are moved
+        under the floor for the block, then put back (no rebuild, ids unchanged)."""
+        entities = [self._clutter_entities[i] for i in (range(len(self._clutter_entities)) if indices is None else indices)]
+        poses = [entity.get_pose() for entity in entities]
+        try:
+            for entity, pose in zip(entities, poses, strict=True):
+                entity.set_pose(sapien.Pose([pose.p[0], pose.p[1], -50.0], pose.q))
+            yield
+        finally:
+            for entity, pose in zip(entities, poses, strict=True):
+                entity.set_pose(pose)
+
+    def entity_view(self, pose: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
+        """Per-pixel entity ids (H, W) and noise-free depth (H, W) in metres from robot ``pose``."""
+        position = self._take_picture(pose).get_picture("PositionSegmentation")
+        return position[..., 3].astype(np.int64), np.clip(position[..., 2] * -1e-3, 0.0, self.camera_config.far)
+
+    def _take_picture(self, pose: tuple[float, float, float]) -> sapien.render.RenderCameraComponent:
+        if self.layout is None:
+            raise RuntimeError("call load(layout) before render()")
+        x, y, yaw = pose
+        cam = self.camera_config
+        self.camera.set_entity_pose(sapien.Pose([x, y, cam.height], _yaw_pitch_quat(yaw, math.radians(cam.pitch_deg))))
+        self.scene.update_render()
+        self.camera.take_picture()
+        return self.camera
+
+    def _build_home(self, layout: Layout) -> None:
         for entity in self._entities:
             self.scene.remove_entity(entity)
         for light in self._lights:
@@ -154,39 +214,46 @@ class HomeRenderer:
         self._entities, self._lights = [], []
         sx, sy = layout.size
         margin, slab = layout.wall_thickness + 0.05, 0.05
-        self._add_entity(
+        self._entities.append(self._add_entity(
             "floor", FLOOR,
             [self._box(np.array([sx / 2 + margin, sy / 2 + margin, slab / 2]), "floor", sapien.Pose())],
             sapien.Pose([sx / 2, sy / 2, -slab / 2]),
-        )  # fmt: skip
-        self._add_entity(
+        ))  # fmt: skip
+        self._entities.append(self._add_entity(
             "ceiling", WALL,
             [self._box(np.array([sx / 2 + margin, sy / 2 + margin, slab / 2]), "ceiling", sapien.Pose())],
             sapien.Pose([sx / 2, sy / 2, layout.wall_height + slab / 2]),
-        )  # fmt: skip
+        ))  # fmt: skip
         for i, box in enumerate(layout.wall_boxes()):
             cx, cy, hx, hy, yaw = box.rect
             half = np.array([hx, hy, (box.z1 - box.z0) / 2])
             pose = sapien.Pose([cx, cy, (box.z0 + box.z1) / 2], _yaw_quat(yaw))
-            self._add_entity(f"wall_{i}", WALL, [self._box(half, "wall", sapien.Pose())], pose)
-        for i, item in enumerate(layout.furniture):
-            shapes = []
-            for part in item.parts():
-                material = self._materials[part.material]
-                if part.shape == "box":
-                    shapes.append(self._box(np.asarray(part.half), part.material, sapien.Pose(part.center)))
-                    continue
-                if part.shape == "cylinder":
-                    shape = sapien.render.RenderShapeCylinder(part.half[0], part.half[2], material)
-                    shape.local_pose = sapien.Pose(part.center, _UPRIGHT)
-                else:
-                    shape = sapien.render.RenderShapeSphere(part.half[0], material)
-                    shape.local_pose = sapien.Pose(part.center)
-                shapes.append(shape)
-            pose = sapien.Pose([*item.position, 0.0], _yaw_quat(item.yaw))
-            self._add_entity(f"{item.kind}_{i}", FURNITURE, shapes, pose)
+            self._entities.append(self._add_entity(f"wall_{i}", WALL, [self._box(half, "wall", sapien.Pose())], pose))
+        self._entities += [self._add_item(f"{item.kind}_{i}", item) for i, item in enumerate(layout.furniture)]
         self._set_lights(layout)
-        self.layout = layout
+        self._mapped = layout
+
+    def _set_clutter(self, clutter: tuple[Furniture, ...]) -> None:
+        for entity in self._clutter_entities:
+            self.scene.remove_entity(entity)
+        self._clutter_entities = [self._add_item(f"clutter_{item.kind}_{i}", item) for i, item in enumerate(clutter)]
+        self._clutter = clutter
+
+    def _add_item(self, name: str, item: Furniture) -> sapien.Entity:
+        shapes = []
+        for part in item.parts():
+            if part.shape == "box":
+                shapes.append(self._box(np.asarray(part.half), part.material, sapien.Pose(part.center), item.variant))
+                continue
+            material = self._material(part.material, item.variant)
+            if part.shape == "cylinder":
+                shape = sapien.render.RenderShapeCylinder(part.half[0], part.half[2], material)
+                shape.local_pose = sapien.Pose(part.center, _UPRIGHT)
+            else:
+                shape = sapien.render.RenderShapeSphere(part.half[0], material)
+                shape.local_pose = sapien.Pose(part.center)
+            shapes.append(shape)
+        return self._add_entity(name, FURNITURE, shapes, sapien.Pose([*item.position, 0.0], _yaw_quat(item.yaw)))
 
     def _set_lights(self, layout: Layout) -> None:
         appearance = self.appearance
@@ -206,13 +273,12 @@ class HomeRenderer:
         uint8 (H, W) with 0 floor, 1 wall, 2 furniture, each only if requested. The appearance's
         camera and depth noise are drawn from ``rng``.
         """
-        if self.layout is None:
-            raise RuntimeError("call load(layout) before render()")
-        x, y, yaw = pose
+        if not sensors:
+            if self.layout is None:
+                raise RuntimeError("call load(layout) before render()")
+            return {}
+        self._take_picture(pose)
         cam = self.camera_config
-        self.camera.set_entity_pose(sapien.Pose([x, y, cam.height], _yaw_pitch_quat(yaw, math.radians(cam.pitch_deg))))
-        self.scene.update_render()
-        self.camera.take_picture()
         out = {}
         if "rgb" in sensors:
             rgb = self.camera.get_picture("Color")[..., :3]

@@ -14,9 +14,9 @@ from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 from abn_torchrl.atomic import save_figure  # noqa: E402
 from abn_torchrl.scene.geometry import rect_corners  # noqa: E402
-from abn_torchrl.scene.layout import Layout  # noqa: E402
+from abn_torchrl.scene.layout import Layout, items_footprints  # noqa: E402
 
-WALL_COLOR, FURNITURE_COLOR, FLOOR_COLOR = "#4a4a5a", "#c8553d", "#f3ead8"
+WALL_COLOR, FURNITURE_COLOR, FLOOR_COLOR, CLUTTER_COLOR = "#4a4a5a", "#c8553d", "#f3ead8", "#7b3fa0"
 
 
 def draw_layout(
@@ -30,17 +30,20 @@ def draw_layout(
     trajectory: np.ndarray | None = None,
     robot_radius: float = 0.22,
 ) -> None:
-    """Draw the collision footprints of ``layout`` (what the robot can bump into) and the overlays."""
+    """Draw the collision footprints of ``layout`` (what the robot can bump into: walls, mapped
+    furniture, and hatched in purple the unmapped clutter) and the overlays."""
     t = layout.wall_thickness
     ax.add_patch(Polygon([(0, 0), (layout.size[0], 0), layout.size, (0, layout.size[1])], color=FLOOR_COLOR, zorder=0))
-    footprints = layout.footprints(robot_height)
-    n_walls = sum(1 for box in layout.wall_boxes() if box.z0 < robot_height)
-    for i, rect in enumerate(footprints.rects):
-        color = WALL_COLOR if i < n_walls else FURNITURE_COLOR
-        ax.add_patch(Polygon(rect_corners(*rect), closed=True, color=color, alpha=1.0 if i < n_walls else 0.8))
-    for cx, cy, r in footprints.circles:
-        ax.add_patch(Circle((cx, cy), r, color=FURNITURE_COLOR, alpha=0.8))
-    for item in layout.furniture:
+    walls = [box.rect for box in layout.wall_boxes() if box.z0 < robot_height]
+    for rect in walls:
+        ax.add_patch(Polygon(rect_corners(*rect), closed=True, color=WALL_COLOR))
+    for items, color, hatch in ((layout.furniture, FURNITURE_COLOR, None), (layout.clutter, CLUTTER_COLOR, "////")):
+        footprints = items_footprints(items, robot_height)
+        for rect in footprints.rects:
+            ax.add_patch(Polygon(rect_corners(*rect), closed=True, fc=color, ec=color, alpha=0.8, hatch=hatch, lw=0.5))
+        for cx, cy, r in footprints.circles:
+            ax.add_patch(Circle((cx, cy), r, fc=color, ec=color, alpha=0.8, hatch=hatch, lw=0.5))
+    for item in layout.furniture + layout.clutter:
         ax.text(*item.position, item.kind.replace("_", " "), fontsize=5, ha="center", va="center", color="#222")
     if path is not None:
         ax.plot(path[:, 0], path[:, 1], "-", color="#2a6fdb", lw=1.2, label="RRT* path", zorder=3)

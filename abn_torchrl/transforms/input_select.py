@@ -7,7 +7,8 @@ from tensordict import TensorDictBase
 from torchrl.data import Bounded, Composite
 from torchrl.envs.transforms import Transform
 
-INPUT_TYPES = ("rgb", "depth", "semantic")
+INPUT_TYPES = ("rgb", "depth", "semantic", "blind")
+BLIND_KEY = "subgoal"  # what a blind input reads: only its batch shape, the image is constant
 
 
 class SelectInput(Transform):
@@ -15,13 +16,16 @@ class SelectInput(Transform):
 
     ``rgb`` uint8 (H, W, 3) is scaled to [0, 1] channels-first; ``depth`` (1, H, W) metres is divided
     by ``max_depth`` and clipped; ``semantic`` reads ``semantic_key``, the 3-channel image of
-    :class:`~abn_torchrl.transforms.SegmentationToImage` (which must run first).
+    :class:`~abn_torchrl.transforms.SegmentationToImage` (which must run first). ``blind`` is the
+    camera-less baseline (Habitat's blind agent): a constant zero image (1, ``image_size``,
+    ``image_size``), so the network sees only the sub-goal; the env then renders no camera.
 
     Args:
-        input_type: ``"rgb"``, ``"depth"`` or ``"semantic"``.
+        input_type: ``"rgb"``, ``"depth"``, ``"semantic"`` or ``"blind"``.
         max_depth: depth (m) mapped to 1.
         semantic_key: where the segmentation image is.
         out_key: the network image written.
+        image_size: side of the blind input's image.
     """
 
     def __init__(
@@ -30,21 +34,25 @@ class SelectInput(Transform):
         max_depth: float = 5.0,
         semantic_key: str = "semantic_image",
         out_key: str = "image",
+        image_size: int = 64,
     ) -> None:
         if input_type not in INPUT_TYPES:
             raise ValueError(f"input type must be one of {INPUT_TYPES}, got {input_type!r}")
         if not max_depth > 0:
             raise ValueError(f"max_depth must be positive, got {max_depth}")
-        in_key = {"rgb": "rgb", "depth": "depth", "semantic": semantic_key}[input_type]
+        in_key = {"rgb": "rgb", "depth": "depth", "semantic": semantic_key, "blind": BLIND_KEY}[input_type]
         super().__init__(in_keys=[in_key], out_keys=[out_key])
         self.input_type = input_type
         self.max_depth = max_depth
+        self.image_size = image_size
 
     @property
     def channels(self) -> int:
-        return 1 if self.input_type == "depth" else 3
+        return 1 if self.input_type in ("depth", "blind") else 3
 
     def _apply_transform(self, image: torch.Tensor) -> torch.Tensor:
+        if self.input_type == "blind":
+            return image.new_zeros((*image.shape[:-1], 1, self.image_size, self.image_size))
         if self.input_type == "rgb":
             return image.movedim(-1, -3).to(torch.float32) / 255.0
         if self.input_type == "depth":
@@ -60,6 +68,8 @@ class SelectInput(Transform):
             raise KeyError(f"SelectInput({self.input_type!r}) needs {in_key!r} in the observations")
         in_spec = observation_spec[in_key]
         shape = in_spec.shape
+        if self.input_type == "blind":
+            shape = (*shape[:-1], 1, self.image_size, self.image_size)
         if self.input_type == "rgb":
             shape = (*shape[:-3], shape[-1], shape[-3], shape[-2])
         observation_spec[self.out_keys[0]] = Bounded(0.0, 1.0, shape=shape, dtype=torch.float32, device=in_spec.device)

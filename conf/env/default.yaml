@@ -7,7 +7,7 @@ extra_sensors: []            # more cameras to render beside the input one (e.g.
 layout: [living_room, living_dining, bedroom_corridor]   # names in conf/scene/ or YAML paths
 appearance: sim              # sim (training look) | real (held-out look)
 image_size: 64
-max_steps: 500
+max_steps: 300              # truncation: the longest detours need < 150 steps; a robot spinning in place stops sooner
 robot_radius: 0.22           # HSR base footprint
 robot_height: 1.0            # furniture parts below this height are obstacles
 forward_step: 0.25
@@ -32,3 +32,14 @@ jitter_m: 0.0                # per-episode furniture jitter (uniform +-), 0 = fi
 jitter_deg: 0.0
 swap_prob: 0.0               # per-episode swap of same-kind furniture
 plan_on_nominal_layout: false  # plan on the layout file's furniture, collide with the shifted one (the real proxy's)
+clutter:                     # unmapped obstacles added after planning: on no map, so only the camera sees them
+  min_count: 1               # items per episode, uniform in [min_count, max_count]; max_count: 0 turns clutter off
+  max_count: 3
+  blocking: 1                # this many stand on the planned path (the robot driving the path would hit them)
+  kinds: [carton_box, laundry_basket, suitcase, pulled_out_chair, person]
+  lateral_m: 0.3             # a blocking item's centre within this of the path (and the robot driving the path touches it)
+  near_path_m: 1.2           # the other items' centres within this of the path
+  keep_clear_m: 1.0          # no item within this of the start or the goal
+  reach_margin_m: 0.04       # the goal stays reachable through gaps of 2 * (robot_radius + this)
+  max_tries: 30              # clutter draws per planned episode before start and goal are redrawn
+subgoal_track_radius: 1.0    # progress along the path counts within this distance of it (sub-goals behind an obstacle)

@@ -1,0 +1,175 @@
+"""Unmapped obstacles: per-episode clutter on and beside the planned path, which only the camera sees."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from abn_torchrl.scene.clutter import CLUTTER_KINDS
+from abn_torchrl.scene.geometry import ClearanceMap, Footprints, rects_overlap
+from abn_torchrl.scene.layout import Furniture, Layout, inside_room, items_footprints
+
+
+@dataclass(frozen=True)
+class ClutterConfig:
+    """How many unmapped items an episode gets and where (``env.clutter``; docs/env.md). The
+    defaults here add none (the bare simulator); ``conf/env/default.yaml`` turns clutter on for the
+    project's task.
+
+    Attributes:
+        min_count, max_count: items per episode, drawn uniformly in ``[min_count, max_count]``;
+            ``max_count: 0`` turns clutter off.
+        blocking: this many of them (at most the count) block the planned path: the robot's disc
+            swept along the path would touch them.
+        kinds: clutter kinds to draw from (``abn_torchrl.scene.clutter.CLUTTER_KINDS``).
+        lateral_m: a blocking item's centre lies within this of the path.
+        near_path_m: the other items' centres lie within this of the path.
+        keep_clear_m: no item within this of the start or the goal.
+        reach_margin_m: the goal must stay reachable through gaps of ``2 * (robot_radius + this)``.
+        max_tries: draws of the whole set before the episode's start and goal are redrawn.
+    """
+
+    min_count: int = 0
+    max_count: int = 0
+    blocking: int = 1
+    kinds: tuple[str, ...] = tuple(CLUTTER_KINDS)
+    lateral_m: float = 0.3
+    near_path_m: float = 1.2
+    keep_clear_m: float = 1.0
+    reach_margin_m: float = 0.04
+    max_tries: int = 30
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kinds", (self.kinds,) if isinstance(self.kinds, str) else tuple(self.kinds))
+        for name in ("min_count", "max_count", "blocking", "max_tries"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                raise ValueError(f"clutter.{name} must be a non-negative integer, got {value!r}")
+        if self.min_count > self.max_count:
+            raise ValueError(f"clutter.min_count ({self.min_count}) must not exceed clutter.max_count ({self.max_count})")
+        if self.max_tries < 1:
+            raise ValueError(f"clutter.max_tries must be at least 1, got {self.max_tries}")
+        unknown = [kind for kind in self.kinds if kind not in CLUTTER_KINDS]
+        if unknown or not self.kinds:
+            raise ValueError(f"clutter.kinds: unknown or empty {list(self.kinds)}; choose from {list(CLUTTER_KINDS)}")
+        for name in ("lateral_m", "near_path_m", "keep_clear_m", "reach_margin_m"):
+            value = getattr(self, name)
+            if not isinstance(value, int | float) or isinstance(value, bool) or value < 0:
+                raise ValueError(f"clutter.{name} must be a non-negative number, got {value!r}")
+
+    @property
+    def enabled(self) -> bool:
+        return self.max_count > 0
+
+
+def _along(path: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray]:
+    """The point at arc length ``s`` of a polyline and the unit normal (left) of its segment there."""
+    lengths = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    k = int(np.searchsorted(np.cumsum(lengths), s, side="right").clip(0, len(lengths) - 1))
+    t = (s - lengths[:k].sum()) / max(lengths[k], 1e-9)
+    direction = (path[k + 1] - path[k]) / max(lengths[k], 1e-9)
+    return path[k] + t * (path[k + 1] - path[k]), np.array([-direction[1], direction[0]])
+
+
+def densify(path: np.ndarray, step: float = 0.02) -> np.ndarray:
+    """Points along a polyline no more than ``step`` apart (its vertices included)."""
+    pieces = [np.linspace(a, b, max(2, math.ceil(np.linalg.norm(b - a) / step) + 1)) for a, b in zip(path[:-1], path[1:], strict=True)]
+    return np.concatenate(pieces)
+
+
+class ClutterPlacer:
+    """Draws an episode's clutter after planning: items that the planner's map does not hold.
+
+    Rules: ``blocking`` items on the path (the robot swept along the planned path would touch
+    them), the others beside it; none within ``keep_clear_m`` of start or goal, none overlapping a
+    wall, furniture or another item, all inside the room; the set is kept only if the goal stays
+    reachable for the robot (a connected free region of the true map), otherwise it is redrawn.
+    """
+
+    def __init__(self, config: ClutterConfig, robot_radius: float, robot_height: float) -> None:
+        self.config = config
+        self.robot_radius = robot_radius
+        self.robot_height = robot_height
+
+    def place(
+        self, layout: Layout, clearance: ClearanceMap, path: np.ndarray, start, goal, rng: np.random.Generator
+    ) -> tuple[Furniture, ...] | None:
+        """Clutter for one episode in ``layout`` (the true home without clutter, whose clearance
+        grid is ``clearance``) along ``path``, or None if no valid set was found in ``max_tries``."""
+        cfg = self.config
+        count = int(rng.integers(cfg.min_count, cfg.max_count + 1))
+        if count == 0:
+            return ()
+        obstacles = [box.rect for box in layout.wall_boxes() if box.z0 < self.robot_height]
+        obstacles += [item.rect for item in layout.furniture]
+        dense_path = densify(path)
+        for _ in range(cfg.max_tries):
+            items: list[Furniture] = []
+            for i in range(count):
+                item = self._draw_item(layout, path, dense_path, start, goal, obstacles, items, i < cfg.blocking, rng)
+                if item is None:
+                    break
+                items.append(item)
+            if len(items) == count and self._goal_reachable(clearance, items, start, goal):
+                return tuple(items)
+        return None
+
+    def _draw_item(self, layout, path, dense_path, start, goal, obstacles, placed, blocking, rng) -> Furniture | None:
+        cfg = self.config
+        length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+        for _ in range(50):
+            kind = cfg.kinds[int(rng.integers(len(cfg.kinds)))]
+            spec = CLUTTER_KINDS[kind]
+            size = tuple(float(v) for v in rng.uniform(spec.size_min, spec.size_max))
+            point, normal = _along(path, float(rng.uniform(0.0, length)))
+            offset = rng.uniform(-cfg.lateral_m, cfg.lateral_m) if blocking else rng.uniform(-cfg.near_path_m, cfg.near_path_m)
+            centre = point + offset * normal
+            item = Furniture(
+                kind, (float(centre[0]), float(centre[1])), float(rng.uniform(-math.pi, math.pi)), size,
+                variant=int(rng.integers(2**16)),
+            )  # fmt: skip
+            if not self._fits(item, layout, start, goal, obstacles, placed):
+                continue
+            if not blocking or (items_footprints((item,), self.robot_height).clearance(dense_path) < self.robot_radius).any():
+                return item
+        return None
+
+    def _fits(self, item: Furniture, layout: Layout, start, goal, obstacles, placed) -> bool:
+        if not inside_room(item, layout.size):
+            return False
+        keep = self.config.keep_clear_m
+        ends = np.array([start[:2], goal])
+        outline = Footprints(rects=item.rect[None], circles=np.zeros((0, 3)))
+        if (outline.clearance(ends) < keep).any():
+            return False
+        return not any(rects_overlap(item.rect, other) for other in [*obstacles, *(p.rect for p in placed)])
+
+    def _goal_reachable(self, clearance: ClearanceMap, items: list[Furniture], start, goal) -> bool:
+        """Whether start and goal lie in one connected region of the grid where the robot fits."""
+        clutter = items_footprints(tuple(items), self.robot_height)
+        grid_x, grid_y = np.meshgrid(clearance.xs, clearance.ys, indexing="xy")
+        near = np.zeros(clearance.values.shape, dtype=bool)
+        reach = self.robot_radius + self.config.reach_margin_m
+        for item in items:  # only cells near an item can change
+            radius = math.hypot(item.size[0], item.size[1]) / 2 + reach
+            near |= np.hypot(grid_x - item.position[0], grid_y - item.position[1]) < radius
+        values = clearance.values.copy()
+        values[near] = np.minimum(values[near], clutter.clearance(np.stack([grid_x[near], grid_y[near]], axis=1)))
+        labels, _ = ndimage.label(values >= reach)
+
+        def label_at(point) -> int:
+            col = int((point[0] - clearance.bounds[0]) / clearance.resolution)
+            row = int((point[1] - clearance.bounds[2]) / clearance.resolution)
+            return int(labels[row, col])
+
+        start_label = label_at(start)
+        return start_label != 0 and start_label == label_at(goal)
+
+
+def with_clutter(layout: Layout, clutter: tuple[Furniture, ...]) -> Layout:
+    """``layout`` with the episode's clutter in it."""
+    return dataclasses.replace(layout, clutter=clutter) if clutter else layout

@@ -1,0 +1,124 @@
+"""Unmapped clutter: placement rules, same seed same clutter, planning without it, collisions with it,
+and detours that resume the sub-goal sequence."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from abn_torchrl.envs import HomeNavEnv, follow_episode
+from abn_torchrl.envs.clutter import ClutterConfig, densify
+from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT
+from abn_torchrl.planning import plan_path
+from abn_torchrl.scene.geometry import rects_overlap
+from abn_torchrl.scene.layout import items_footprints
+
+HOMES = ["living_room", "living_dining", "bedroom_corridor"]
+CLUTTER = {"min_count": 1, "max_count": 3, "blocking": 1}
+SMALL = {"image_size": 16, "planner_min_iterations": 200}
+SEEDS = range(8)
+
+
+@pytest.fixture(scope="module")
+def cluttered():
+    return HomeNavEnv(HOMES, sensors=("semantic",), seed=0, clutter=CLUTTER, **SMALL)
+
+
+def episodes(env, seeds=SEEDS):
+    for seed in seeds:
+        env.set_seed(seed)
+        env.reset()
+        yield seed, env.episode
+
+
+def test_same_seed_same_clutter_and_the_path_ignores_it(cluttered):
+    twin = HomeNavEnv(HOMES, sensors=("semantic",), seed=0, clutter=CLUTTER, **SMALL)
+    bare = HomeNavEnv(HOMES, sensors=("semantic",), seed=0, **SMALL)
+    for (seed, episode), (_, again), (_, mapped) in zip(episodes(cluttered), episodes(twin), episodes(bare), strict=True):
+        assert episode.world.layout.clutter == again.world.layout.clutter, seed
+        assert episode.world.layout.clutter and not mapped.world.layout.clutter
+        assert (episode.start, episode.goal) == (mapped.start, mapped.goal), seed
+        np.testing.assert_array_equal(episode.path, mapped.path)  # planned on the map without the clutter
+
+
+def test_placement_rules(cluttered):
+    radius = cluttered.config.robot_radius
+    for seed, episode in episodes(cluttered):
+        layout = episode.world.layout
+        assert 1 <= len(layout.clutter) <= 3
+        dense = densify(episode.path)
+        blocking = [item for item in layout.clutter if (items_footprints((item,), 1.0).clearance(dense) < radius).any()]
+        assert blocking, f"seed {seed}: no item on the planned path"
+        ends = np.array([episode.start[:2], episode.goal])
+        assert (items_footprints(layout.clutter, 1.0).clearance(ends) >= 1.0).all()
+        mapped = [item.rect for item in layout.furniture] + [box.rect for box in layout.wall_boxes() if box.z0 == 0]
+        for i, item in enumerate(layout.clutter):
+            others = mapped + [other.rect for j, other in enumerate(layout.clutter) if j != i]
+            assert not any(rects_overlap(item.rect, other) for other in others), f"seed {seed}: {item.kind} overlaps"
+        assert _true_map_path(episode, radius + 0.02) is not None, f"seed {seed}: goal not reachable"
+
+
+def test_blind_follower_collides_with_the_clutter(cluttered):
+    crashes = 0
+    for seed in SEEDS:
+        rollout = follow_episode(cluttered, seed)
+        if rollout["next", "collision"].any():
+            assert cluttered.core.collided_with_clutter
+            crashes += 1
+    assert crashes >= 6  # at least one item stands on every path; the follower drives the path
+
+
+def test_a_detour_round_a_blocking_item_resumes_the_sub_goals_and_earns_every_r_goal(cluttered):
+    radius = cluttered.config.robot_radius
+    for seed, episode in episodes(cluttered, range(4)):
+        detour = next(p for m in (0.15, 0.1, 0.06) if (p := _true_map_path(episode, radius + m)) is not None)
+        rewards, indices = _drive(cluttered, seed, detour)
+        assert cluttered.core.progress.index == len(episode.subgoals) - 1
+        assert indices == sorted(indices)  # the sub-goal sequence only moves on
+        goals = [round(r / 30.0) for r in rewards]  # r_goal = 30, the progress term is at most 1 per step
+        assert sum(goals) == len(episode.subgoals), f"seed {seed}: {sum(goals)} r_goal for {len(episode.subgoals)}"
+
+
+def test_bad_clutter_options_name_the_key():
+    with pytest.raises(ValueError, match="clutter.min_count"):
+        ClutterConfig(min_count=4, max_count=2)
+    with pytest.raises(ValueError, match="clutter.kinds"):
+        ClutterConfig(kinds=("piano",))
+    with pytest.raises(ValueError, match="clutter: unknown keys"):
+        HomeNavEnv("living_room", clutter={"count": 3}, **SMALL)
+
+
+def _true_map_path(episode, inflation: float):
+    """An RRT* path on the true map, clutter included (what a robot that knew the clutter would drive)."""
+    world = episode.world
+    cmap = world.clearance_map
+    try:
+        return plan_path(lambda x, y: cmap.clearance_at(x, y) >= inflation, world.layout.bounds,
+                         episode.start[:2], episode.goal, seed=0)  # fmt: skip
+    except Exception:
+        return None
+
+
+def _drive(env, seed: int, waypoints: np.ndarray) -> tuple[list[float], list[int]]:
+    """Follow ``waypoints`` (turn toward the next, then forward) until the episode ends."""
+    env.set_seed(seed)
+    td = env.reset()
+    rewards, indices, target = [], [], 1
+    while not td["done"].item():
+        x, y, yaw = env.pose
+        while target < len(waypoints) - 1 and math.dist((x, y), waypoints[target]) < 0.2:
+            target += 1
+        tx, ty = waypoints[target]
+        angle = math.remainder(math.atan2(ty - y, tx - x) - yaw, 2 * math.pi)
+        tolerance = math.radians(env.config.turn_deg / 2)
+        action = FORWARD if abs(angle) <= tolerance else (TURN_LEFT if angle > 0 else TURN_RIGHT)
+        td["action"] = torch.tensor(action)
+        td = env.step(td)["next"]
+        assert not td["collision"].item(), f"seed {seed}: the detour hit something at {env.pose}"
+        rewards.append(td["reward"].item())
+        indices.append(env.core.progress.index)
+    assert td["success"].item()
+    return rewards, indices
