@@ -35,7 +35,15 @@ from abn_torchrl.distill import validate as validate_distill
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
-from abn_torchrl.evaluate import evaluate_checkpoint, training_seeds, validate_real_proxy, write_navigation
+from abn_torchrl.evaluate import (
+    TASK_KEYS,
+    evaluate_baseline,
+    evaluate_checkpoint,
+    training_seeds,
+    validate_homes,
+    validate_real_proxy,
+    write_navigation,
+)
 from abn_torchrl.faithfulness import explain
 from abn_torchrl.faithfulness import validate_settings as validate_explain_settings
 from abn_torchrl.real_demo import real_demo
@@ -65,6 +73,7 @@ def validate(cfg: DictConfig) -> None:
         except CheckpointError as err:
             raise ConfigError(f"dqn_checkpoint: {err}") from None
         agent = "dqn_checkpoint"
+    validate_homes(cfg.homes)
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     require_positive_int(cfg.evaluate.real_trials_in_table, "evaluate.real_trials_in_table")
     planned_segnet = None
@@ -80,6 +89,11 @@ def validate(cfg: DictConfig) -> None:
     validate_explain_settings(cfg)
 
 
+def task_overrides(cfg: DictConfig) -> dict:
+    """The task every row of Table I meets (``evaluate.TASK_KEYS`` of ``env``), whatever the agent trained on."""
+    return {key: OmegaConf.to_container(cfg.env, resolve=True)[key] for key in TASK_KEYS}
+
+
 def segnet_config(cfg: DictConfig) -> DictConfig:
     """The ``train_segnet`` config of the pipeline's SegNet stage."""
     return OmegaConf.create({"env": cfg.env, "real_proxy": cfg.real_proxy, "segnet": cfg.segnet, "seed": cfg.seed,
@@ -92,9 +106,12 @@ def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, r
     proxy = OmegaConf.to_container(cfg.real_proxy, resolve=True)
     if proxy["segnet"] is None:
         proxy["segnet"] = train_segnet(segnet_config(cfg), run_dir / "segnet")["checkpoint"]
-    e = cfg.evaluate
-    real = evaluate_checkpoint(checkpoint, e.trials, e.seed, e.trajectory_plots_per_layout, run_dir, real_proxy=proxy)
-    print(write_navigation([sim, real], run_dir, e.trials, e.seed, real_trials=e.real_trials_in_table))
+    e, homes, task = cfg.evaluate, OmegaConf.to_container(cfg.homes), task_overrides(cfg)
+    plots = e.trajectory_plots_per_layout
+    real = evaluate_checkpoint(checkpoint, "real", e.trials, e.seed, plots, run_dir, homes, task, real_proxy=proxy)
+    followers = [evaluate_baseline("follower", cfg.env, column, e.trials, e.seed, plots, run_dir, homes, proxy)
+                 for column in ("seen", "real")]  # fmt: skip
+    print(write_navigation([sim, real, *followers], run_dir, e.trials, e.seed, real_trials=e.real_trials_in_table))
     if real["input"] == "semantic":
         demo_cfg = OmegaConf.create({"dqn_checkpoint": checkpoint, "attention_checkpoint": branch, "fps": 4,
                                      "layouts": list(cfg.tour.layouts), "seed": e.seed, "real_proxy": proxy,
@@ -158,7 +175,9 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
     print(f"tour: the scripted follower reached the goal in {ok}/{len(stats)} episodes")
     checkpoint = cfg.dqn_checkpoint or train(cfg, run_dir / "dqn")["best_checkpoint"]  # the best evaluated agent
     e = cfg.evaluate
-    result = evaluate_checkpoint(str(checkpoint), e.trials, e.seed, e.trajectory_plots_per_layout, run_dir)
+    result = evaluate_checkpoint(str(checkpoint), "seen", e.trials, e.seed, e.trajectory_plots_per_layout, run_dir,
+                                 OmegaConf.to_container(cfg.homes), task_overrides(cfg),
+                                 reliance=OmegaConf.to_container(e.reliance))  # fmt: skip
     distill_cfg = OmegaConf.create({"dqn_checkpoint": str(checkpoint), "seed": cfg.distill_seed, "distill": cfg.distill,
                                     "maps": cfg.maps, "torch_threads": cfg.train.torch_threads})  # fmt: skip
     branch = distill(distill_cfg, run_dir / "attention")

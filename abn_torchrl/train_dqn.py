@@ -295,8 +295,11 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     next_eval = (frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
     started = time.perf_counter() - wall
+    timing = {"wait_s": 0.0, "update_s": 0.0}  # waiting for batches; optimiser steps (the rest: bookkeeping)
+    mark = time.perf_counter()
     try:
         for batch in collect(collector) if collector is not None else []:
+            timing["wait_s"] += time.perf_counter() - mark
             batch = batch.reshape(-1)
             frames += batch.numel()
             buffer.extend(batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS]))
@@ -306,6 +309,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             recent_return = (recent_return + batch["next", "episode_reward"][done].squeeze(-1).tolist())[-100:]
 
             if len(buffer) >= t.learning_starts:
+                update_start = time.perf_counter()
                 for _ in range(t.updates_per_batch):
                     loss_td = loss(buffer.sample())
                     optimizer.zero_grad()
@@ -314,6 +318,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                     optimizer.step()
                     target.step()
                     updates += 1
+                timing["update_s"] += time.perf_counter() - update_start
                 logger.log_scalar("train_loss", loss_td["loss"].item(), step=frames)
             sync_weights(collector)
 
@@ -336,6 +341,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                 eval=f"{eval_metrics.get('success_rate', float('nan')):.2f}",
                 fps=f"{frames / max(wall, 1e-9):.0f}",
             )
+            mark = time.perf_counter()
     except CollectorError as err:
         checkpoint()
         raise CollectorError(f"{err} -- training stopped at {frames} frames with a checkpoint in {run_dir}; "
@@ -350,6 +356,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
     summary = {"frames": frames, "updates": updates, "wall_time_s": wall, "eval": eval_metrics, "best": best,
+               "timing_since_start": timing,  # of this process: a resumed run counts from the resume
                "checkpoint": str(run_dir / "checkpoints" / "dqn.pt"),
                "best_checkpoint": str(run_dir / "checkpoints" / "best.pt")}  # fmt: skip
     write_text_atomic(run_dir / "train.json", json.dumps(summary, indent=2))

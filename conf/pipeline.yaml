@@ -7,6 +7,7 @@ defaults:
   - maps: default
   - explain: default
   - real_proxy: default      # the held-out real look (conf/real_proxy)
+  - homes: default           # Table I's seen homes (conf/homes)
   - segnet: quick            # the SegNet trained when real_proxy.segnet is null
   - _self_
   - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
@@ -22,6 +23,7 @@ evaluate:
   real_trials_in_table: 10   # Table I's Real column: the first 10 real-proxy trials (the paper's 10 real runs)
   seed: 2000000              # held-out navigation trials
   trajectory_plots_per_layout: 2
+  reliance: {max_distance_m: 1.5, min_pixels: 8}  # camera reliance on the seen trials (see evaluate.yaml)
 real_proxy:
   segnet: null               # train a quick SegNet in the run; checkpoints/segnet.pt uses the committed one
 tour:

@@ -1,4 +1,5 @@
-"""The evaluate command line: Sim. and Real (proxy) columns, determinism, env overrides, refused configs."""
+"""The evaluate command line: Seen, Unseen and Real (proxy) columns, the follower row, camera reliance,
+determinism, env overrides, refused configs."""
 
 from __future__ import annotations
 
@@ -11,15 +12,24 @@ import pytest
 import torch
 from hydra import compose, initialize_config_dir
 from hydra.core.hydra_config import HydraConfig
+from omegaconf import OmegaConf
 
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.evaluate import columns_of, evaluate_checkpoint, success_interval, validate
+from abn_torchrl.evaluate import (
+    columns_of,
+    evaluate_baseline,
+    evaluate_checkpoint,
+    evaluate_policy,
+    success_interval,
+    validate,
+)
 from abn_torchrl.train_segnet import run as train_segnet_run
 
 TINY_SEGNET = ["env.layout=[living_room]", "env.image_size=16", "env.planner_min_iterations=200",
                "segnet.channels=[4,8]", "segnet.train_images=12", "segnet.val_images=4", "segnet.epochs=1",
                "segnet.grid_images=1"]  # fmt: skip
 REAL_PROXY = {"appearance": "real", "jitter_m": 0.1, "jitter_deg": 5.0}
+HOMES = {"seen": ["living_room"], "unseen": ["studio_flat"]}
 
 
 def evaluate(*args: str) -> subprocess.CompletedProcess:
@@ -38,7 +48,7 @@ def tiny_segnet(tmp_path_factory):
     return run_dir / "checkpoints" / "segnet.pt"
 
 
-def test_sim_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_path):
+def test_seen_unseen_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_path):
     result = evaluate(
         f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}",
         "trials=2",
@@ -47,27 +57,49 @@ def test_sim_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_
         f"hydra.run.dir={tmp_path}",
     )
     assert result.returncode == 0, result.stderr[-2000:]
-    sim, real = json.loads((tmp_path / "navigation.json").read_text())
-    assert (sim["column"], sim["appearance"], real["column"], real["appearance"]) == ("sim", "sim", "real", "real")
-    assert real["segnet"] == str(tiny_segnet) and sim["segnet"] is None
-    assert [t["seed"] for t in sim["trials_detail"]] == [t["seed"] for t in real["trials_detail"]] == [2000000, 2000001]
+    results = json.loads((tmp_path / "navigation.json").read_text())
+    by_row = {(r["agent"], r["column"]): r for r in results}
+    agent = next(r["agent"] for r in results if r["checkpoint"])
+    seen, unseen, real = (by_row[agent, column] for column in ("seen", "unseen", "real"))
+    assert (seen["appearance"], unseen["appearance"], real["appearance"]) == ("sim", "sim", "real")
+    assert unseen["layouts"] == ["studio_flat", "kitchen_diner", "hall_office"]
+    assert real["layouts"] == seen["layouts"] == ["living_room", "living_dining", "bedroom_corridor"]
+    assert real["segnet"] == str(tiny_segnet) and seen["segnet"] is None
+    assert [t["seed"] for t in seen["trials_detail"]] == [t["seed"] for t in real["trials_detail"]] == [2000000, 2000001]
+    follower = by_row["follower", "seen"]
+    assert follower["checkpoint"] is None and follower["input"] == "blind"
+    assert follower["collisions"] == follower["clutter_collisions"] == 2  # the clutter on the path stops it
+    assert "camera_reliance" in seen and "camera_reliance" not in real and "camera_reliance" not in follower
     table = (tmp_path / "navigation.md").read_text()
     table_one, every_trial = table.split("Every trial")
-    assert "# of success trials Sim. | # of success trials Real" in table_one
+    assert "# of success trials Seen | # of success trials Unseen | # of success trials Real" in table_one
     row = next(line for line in table_one.splitlines() if line.startswith("| Semantic Segmentation |"))
-    assert row.split(" | ")[2].endswith("/2") and row.split(" | ")[3].endswith("/1")  # sim 2 trials, real the first 1
-    assert "SPL Sim. | SPL Real" in every_trial
-    assert list((tmp_path / "trajectories").glob("tiny_dqn*_real_living_room_seed2000000_*.png"))
-    assert list((tmp_path / "trajectories").glob("tiny_dqn*_sim_living_room_seed2000000_*.png"))
+    assert row.split(" | ")[2].endswith("/2") and row.split(" | ")[4].endswith("/1")  # seen 2 trials, real the first 1
+    assert any(line.startswith("| Blind (no camera) | follower |") for line in table_one.splitlines())
+    assert "SPL Seen | SPL Unseen | SPL Real" in every_trial and "Camera reliance" in every_trial
+    assert (tmp_path / "camera_reliance.png").stat().st_size > 0
+    assert list((tmp_path / "trajectories").glob("tiny_dqn*_real_*_seed2000000_*.png"))
+    assert list((tmp_path / "trajectories").glob("tiny_dqn*_seen_*_seed2000000_*.png"))
 
 
 def test_real_proxy_trials_are_deterministic(tiny_dqn_run, tiny_segnet, tmp_path):
     checkpoint = str(tiny_dqn_run / "checkpoints" / "dqn.pt")
     real_proxy = {"env": REAL_PROXY, "segnet": str(tiny_segnet)}
-    first, second = (evaluate_checkpoint(checkpoint, 2, 2000000, 0, tmp_path / name, real_proxy=real_proxy)
-                     for name in ("a", "b"))  # fmt: skip
+    first, second = (evaluate_checkpoint(checkpoint, "real", 2, 2000000, 0, tmp_path / name, HOMES,
+                                         real_proxy=real_proxy) for name in ("a", "b"))  # fmt: skip
     assert first["trials_detail"] == second["trials_detail"]
     assert first["column"] == "real" and first["input"] == "semantic"
+
+
+def test_camera_reliance_is_zero_for_a_policy_that_never_looks(tmp_path):
+    env = OmegaConf.merge(configured("checkpoint=x").env, {"layout": ["living_room"], "image_size": 16})
+    follower = evaluate_baseline("follower", env, "seen", 2, 2000000, 0, tmp_path, HOMES)
+    assert follower["successes"] == 0
+    blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": ["semantic"]})
+    probed = evaluate_policy("follower", None, blind, "seen", 2, 2000000, 0, tmp_path,
+                             reliance={"max_distance_m": 1.5, "min_pixels": 8})  # fmt: skip
+    reliance = probed["camera_reliance"]
+    assert reliance["states"] > 0 and reliance["changed"] == 0  # its action never depends on the picture
 
 
 def configured(*overrides: str):
@@ -83,7 +115,11 @@ def configured(*overrides: str):
     [
         ("env.input=depth", "env.input is fixed by the checkpoint"),
         ("env.appearance=cartoon", "columns (or env.appearance)"),
-        ("columns=[sim,lab]", "columns (or env.appearance)"),
+        ("columns=[seen,lab]", "columns (or env.appearance)"),
+        ("baselines=[oracle]", "baselines: unknown or empty ['oracle']"),
+        ("homes.unseen=[living_room]", "homes.unseen: "),
+        ("homes.seen=[nowhere]", "homes.seen: unknown layout 'nowhere'"),
+        ("reliance.max_distance_m=abc", "reliance.max_distance_m must be a number"),
         ("real_proxy.segnet=checkpoints/segnet.pt", "trained on 64 px images"),
         ("real_proxy.segnet=nothing.pt", "real_proxy.segnet: checkpoint nothing.pt does not exist"),
         ("real_proxy.env.appearance=sim", "real_proxy.env.appearance must be a held-out appearance"),
@@ -105,8 +141,9 @@ def test_trials_on_the_segnet_views_are_refused(tiny_dqn_run, tiny_segnet):
     validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"))  # just below
 
 
-@pytest.mark.parametrize(("overrides", "columns"), [([], ["sim", "real"]), (["env.appearance=real"], ["real"]),
-                                                    (["columns=[sim]"], ["sim"])])  # fmt: skip
+@pytest.mark.parametrize(("overrides", "columns"), [([], ["seen", "unseen", "real"]), (["env.appearance=real"], ["real"]),
+                                                    (["env.appearance=sim"], ["seen", "unseen"]),
+                                                    (["columns=[seen]"], ["seen"])])  # fmt: skip
 def test_env_appearance_on_the_command_line_picks_one_column(overrides, columns):
     assert columns_of(configured("checkpoint=checkpoints/dqn_semantic.pt", *overrides)) == columns
 

@@ -1,7 +1,10 @@
 """Build the collector that ``train.collector`` names, and turn a dead worker into one clear error.
 
 - ``multisync``: torchrl's ``Collector`` in this process (one worker) or ``MultiSyncCollector`` with one
-  spawned process, hence one SAPIEN scene, per worker.
+  spawned process, hence one SAPIEN scene, per worker; the workers wait while the learner updates.
+- ``multiasync``: torchrl's ``MultiAsyncCollector``, one spawned process per worker (also for one): each
+  worker's batches are handed over as they are ready and the workers go on collecting while the
+  learner updates, with the weights of the last sync (at most one batch behind).
 - ``ray``: torchrl's ``RayCollector`` with one remote ``Collector`` per worker, each a Ray actor that
   builds its own env and SAPIEN scene, on a local Ray instance or a cluster (``docs/scale.md``). The
   actors' CPUs are reserved first, as one Ray placement group, within ``start_timeout_s``: a cluster
@@ -15,11 +18,11 @@ from collections.abc import Callable, Iterator, Mapping
 from typing import Any
 
 from tensordict import TensorDictBase
-from torchrl.collectors import BaseCollector, Collector, MultiSyncCollector
+from torchrl.collectors import BaseCollector, Collector, MultiAsyncCollector, MultiSyncCollector
 from torchrl.collectors.distributed import RayCollector
 from torchrl.weight_update import SharedMemWeightSyncScheme
 
-COLLECTORS = ("multisync", "ray")
+COLLECTORS = ("multisync", "multiasync", "ray")
 
 
 class CollectorError(RuntimeError):
@@ -47,10 +50,20 @@ def make_collector(
     total_frames: int,
     ray_cfg: Mapping[str, Any] | None = None,
 ) -> BaseCollector:
-    """A synchronous collector of ``frames_per_batch`` frames over ``len(worker_kwargs)`` workers; worker i
-    builds its env with ``env_fn(**worker_kwargs[i])``."""
+    """The ``kind`` of collector (``COLLECTORS``) of ``frames_per_batch`` frames per batch over
+    ``len(worker_kwargs)`` workers; worker i builds its env with ``env_fn(**worker_kwargs[i])``."""
     if kind == "ray":
         return ReservedRayCollector.start(env_fn, policy, worker_kwargs, frames_per_batch, total_frames, ray_cfg)
+    if kind == "multiasync":
+        return MultiAsyncCollector(
+            [env_fn] * len(worker_kwargs),
+            policy,
+            create_env_kwargs=worker_kwargs,
+            frames_per_batch=frames_per_batch,
+            total_frames=total_frames,
+            auto_register_policy_transforms=False,
+            weight_sync_schemes={"policy": SharedMemWeightSyncScheme(atomic=True)},
+        )
     if len(worker_kwargs) == 1:
         return Collector(
             env_fn,

@@ -148,26 +148,45 @@ class ClutterPlacer:
             return False
         return not any(rects_overlap(item.rect, other) for other in [*obstacles, *(p.rect for p in placed)])
 
-    def _goal_reachable(self, clearance: ClearanceMap, items: list[Furniture], start, goal) -> bool:
-        """Whether start and goal lie in one connected region of the grid where the robot fits."""
+    def _true_clearance(self, clearance: ClearanceMap, items) -> np.ndarray:
+        """The clearance grid of the true map: ``clearance`` (the home) with the clutter ``items`` added."""
         clutter = items_footprints(tuple(items), self.robot_height)
         grid_x, grid_y = np.meshgrid(clearance.xs, clearance.ys, indexing="xy")
         near = np.zeros(clearance.values.shape, dtype=bool)
-        reach = self.robot_radius + self.config.reach_margin_m
         for item in items:  # only cells near an item can change
-            radius = math.hypot(item.size[0], item.size[1]) / 2 + reach
+            radius = math.hypot(item.size[0], item.size[1]) / 2 + self.robot_radius + self.config.reach_margin_m
             near |= np.hypot(grid_x - item.position[0], grid_y - item.position[1]) < radius
         values = clearance.values.copy()
         values[near] = np.minimum(values[near], clutter.clearance(np.stack([grid_x[near], grid_y[near]], axis=1)))
-        labels, _ = ndimage.label(values >= reach)
+        return values
 
-        def label_at(point) -> int:
-            col = int((point[0] - clearance.bounds[0]) / clearance.resolution)
-            row = int((point[1] - clearance.bounds[2]) / clearance.resolution)
-            return int(labels[row, col])
+    def _goal_reachable(self, clearance: ClearanceMap, items: list[Furniture], start, goal) -> bool:
+        """Whether start and goal lie in one connected region of the grid where the robot fits."""
+        values = self._true_clearance(clearance, items)
+        labels, _ = ndimage.label(values >= self.robot_radius + self.config.reach_margin_m)
+        start_label = labels[_cell(clearance, start)]
+        return start_label != 0 and start_label == labels[_cell(clearance, goal)]
 
-        start_label = label_at(start)
-        return start_label != 0 and start_label == label_at(goal)
+    def subgoal_reach(self, clearance: ClearanceMap, items: tuple[Furniture, ...], subgoals: np.ndarray) -> np.ndarray:
+        """Per sub-goal, how far the nearest point where the robot fits is (0 where it fits on the
+        sub-goal itself): a sub-goal inside or beside an item is reached from that far."""
+        free = self._true_clearance(clearance, items) >= self.robot_radius
+        reach = np.zeros(len(subgoals))
+        if not items:
+            return reach
+        distance, (rows, cols) = ndimage.distance_transform_edt(~free, return_indices=True)
+        for i, point in enumerate(subgoals):
+            cell = _cell(clearance, point)
+            if distance[cell] > 0:
+                nearest = np.array([clearance.xs[cols[cell]], clearance.ys[rows[cell]]])
+                reach[i] = float(np.linalg.norm(nearest - point))
+        return reach
+
+
+def _cell(clearance: ClearanceMap, point) -> tuple[int, int]:
+    col = min(int((point[0] - clearance.bounds[0]) / clearance.resolution), len(clearance.xs) - 1)
+    row = min(int((point[1] - clearance.bounds[2]) / clearance.resolution), len(clearance.ys) - 1)
+    return row, col
 
 
 def with_clutter(layout: Layout, clutter: tuple[Furniture, ...]) -> Layout:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -76,7 +77,8 @@ class HomeNavConfig:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
         object.__setattr__(self, "layout", layouts)
         object.__setattr__(self, "sensors", (self.sensors,) if isinstance(self.sensors, str) else tuple(self.sensors))
-        if isinstance(self.rewards, dict):
+        if isinstance(self.rewards, Mapping):
+            object.__setattr__(self, "rewards", dict(self.rewards))
             unknown = sorted(set(self.rewards) - {f.name for f in dataclasses.fields(Rewards)})
             if unknown:
                 raise ValueError(f"rewards: unknown keys {unknown}")
@@ -84,7 +86,8 @@ class HomeNavConfig:
                 if not _is_number(value):
                     raise ValueError(f"rewards.{name} must be a number, got {value!r}")
             object.__setattr__(self, "rewards", Rewards(**self.rewards))
-        if isinstance(self.clutter, dict):
+        if isinstance(self.clutter, Mapping):
+            object.__setattr__(self, "clutter", dict(self.clutter))
             unknown = sorted(set(self.clutter) - {f.name for f in dataclasses.fields(ClutterConfig)})
             if unknown:
                 raise ValueError(f"clutter: unknown keys {unknown}")
@@ -239,7 +242,7 @@ class HomeNavCore:
         cfg = self.config
         self.progress = PathProgress(
             self.episode.path, self.episode.subgoals, cfg.subgoal_radius, cfg.subgoal_track_radius,
-            window_m=2 * cfg.subgoal_spacing,
+            window_m=2 * cfg.subgoal_spacing, reach=self.episode.subgoal_reach,
         )  # fmt: skip
         self.collided_with_clutter = False
         self._steps = 0

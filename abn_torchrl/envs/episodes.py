@@ -46,13 +46,15 @@ class Episode:
     """One navigation task: ``start`` (x, y, yaw), ``goal`` (x, y), RRT* ``path`` (N, 2) and ``subgoals`` (M, 2).
 
     ``world`` is where the robot drives and what it sees, clutter included; the path was planned
-    on the map without the clutter."""
+    on the map without the clutter. ``subgoal_reach`` (M,): per sub-goal, how far from it the
+    nearest point is where the robot fits (0 unless clutter covers it)."""
 
     world: World
     start: tuple[float, float, float]
     goal: tuple[float, float]
     path: np.ndarray
     subgoals: np.ndarray
+    subgoal_reach: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -108,8 +110,11 @@ class EpisodeSampler:
                 if items is None:
                     failures.append("no valid clutter for this path")
                     continue
+                reach = self.clutter.subgoal_reach(world.clearance_map, items, subgoals)
                 world = world.with_clutter(items)
-            return Episode(world, tuple(map(float, start)), tuple(map(float, goal)), path, subgoals)
+            else:
+                reach = np.zeros(len(subgoals))
+            return Episode(world, tuple(map(float, start)), tuple(map(float, goal)), path, subgoals, reach)
         raise RuntimeError(
             f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "
             f"(robot radius {self.robot_radius} m + margin {self.planning_margin} m); last errors: {failures[-3:]}"

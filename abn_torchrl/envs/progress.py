@@ -13,13 +13,15 @@ class PathProgress:
     Progress is the arc length of the robot's projection onto the path, searched from the current
     progress up to ``window_m`` ahead and counted only while the robot is within ``track_radius_m``
     of the path; it never decreases. A sub-goal is passed when the robot comes within
-    ``subgoal_radius_m`` of it, or when progress reaches the sub-goal's own arc length, which is
-    how a sub-goal inside or behind an unmapped obstacle is passed by driving round it. The last
-    sub-goal (the goal) is only ever reached by the goal radius, which the env checks.
+    ``subgoal_radius_m`` of it (plus its ``reach``: how far away the nearest point is where the
+    robot fits, for a sub-goal that clutter covers), or when progress reaches the sub-goal's own
+    arc length, which is how a sub-goal behind an unmapped obstacle is passed by driving round it.
+    The last sub-goal (the goal) is only ever reached by the goal radius, which the env checks.
 
     Args:
         path: (N, 2) polyline from the start to the goal.
         subgoals: (M, 2) points on ``path`` in order, the last one its end.
+        reach: (M,) extra radius per sub-goal (default 0).
     """
 
     def __init__(
@@ -29,6 +31,7 @@ class PathProgress:
         subgoal_radius_m: float,
         track_radius_m: float,
         window_m: float,
+        reach: np.ndarray | None = None,
     ) -> None:
         self.starts = np.asarray(path[:-1], dtype=np.float64)
         self.deltas = np.diff(np.asarray(path, dtype=np.float64), axis=0)
@@ -39,7 +42,7 @@ class PathProgress:
         for point in self.subgoals:  # in order along the path, so a path passing near itself is no trap
             arcs.append(self.project(point, arcs[-1], math.inf)[0])
         self.subgoal_arcs = np.array(arcs[1:])
-        self.subgoal_radius = subgoal_radius_m
+        self.radii = subgoal_radius_m + (np.zeros(len(self.subgoals)) if reach is None else np.asarray(reach))
         self.track_radius = track_radius_m
         self.window = window_m
         self.progress = 0.0
@@ -68,7 +71,7 @@ class PathProgress:
         passed, last = 0, len(self.subgoals) - 1
         while self.index < last and (
             self.progress >= self.subgoal_arcs[self.index]
-            or math.dist(position, self.subgoals[self.index]) < self.subgoal_radius
+            or math.dist(position, self.subgoals[self.index]) < self.radii[self.index]
         ):
             self.progress = max(self.progress, float(self.subgoal_arcs[self.index]))
             self.index += 1

@@ -1,13 +1,14 @@
 # The navigation env (abn_torchrl.envs.HomeNavEnv + transforms). Units: metres, degrees.
-input: semantic              # rgb | depth | semantic: the one image the network sees
+input: semantic              # rgb | depth | semantic | blind (no camera: a constant image): the one image the network sees
 semantic_encoding: onehot    # onehot | color: how class ids become a 3-channel image
 subgoal_max_distance: 2.0    # sub-goal distance mapped to 1 by the sub-goal encoding
 max_depth: 5.0               # depth mapped to 1 in the depth input
 extra_sensors: []            # more cameras to render beside the input one (e.g. [rgb] for videos)
-layout: [living_room, living_dining, bedroom_corridor]   # names in conf/scene/ or YAML paths
+layout: [procedural, living_room, living_dining, bedroom_corridor]  # scene names in conf/scene/ or YAML paths, one drawn
+                             # per episode (a generator, e.g. procedural, stands for its pool of homes)
 appearance: sim              # sim (training look) | real (held-out look)
 image_size: 64
-max_steps: 300              # truncation: the longest detours need < 150 steps; a robot spinning in place stops sooner
+max_steps: 300               # truncation: the longest detours need < 150 steps; a robot spinning in place stops sooner
 robot_radius: 0.22           # HSR base footprint
 robot_height: 1.0            # furniture parts below this height are obstacles
 forward_step: 0.25
