@@ -180,7 +180,8 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
     layout.write_text(yaml.safe_dump({"name": "goal_ahead", "size": [5.0, 5.0], "start": [1.0, 2.5, 0.0],
                                       "goal": [4.0, 2.5]}))  # fmt: skip
     overrides = [
-        f"env.layout=[{layout}]", "env.image_size=16", "env.max_steps=40", "model.channels=[8,16,16]",
+        f"env.layout=[{layout}]", "env.clutter.max_count=0", "env.image_size=16", "env.max_steps=40",
+        "model.channels=[8,16,16]",
         "model.hidden=32", "train.frames=8000", "train.num_workers=1", "train.frames_per_batch=32",
         "train.batch_size=32", "train.learning_starts=256", "train.updates_per_batch=8", "train.lr=1e-3",
         "train.loss=l2", "train.eps_frames=4000", "train.eps_init=1.0", "train.eps_end=0.05",

@@ -22,7 +22,7 @@ class ClutterConfig:
 
     Attributes:
         min_count, max_count: items per episode, drawn uniformly in ``[min_count, max_count]``;
-            ``max_count: 0`` turns clutter off.
+            ``max_count: 0`` turns clutter off (whatever ``min_count`` says).
         blocking: this many of them (at most the count) block the planned path: the robot's disc
             swept along the path would touch them.
         kinds: clutter kinds to draw from (``abn_torchrl.scene.clutter.CLUTTER_KINDS``).
@@ -49,7 +49,7 @@ class ClutterConfig:
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 0:
                 raise ValueError(f"clutter.{name} must be a non-negative integer, got {value!r}")
-        if self.min_count > self.max_count:
+        if self.enabled and self.min_count > self.max_count:
             raise ValueError(f"clutter.min_count ({self.min_count}) must not exceed clutter.max_count ({self.max_count})")
         if self.max_tries < 1:
             raise ValueError(f"clutter.max_tries must be at least 1, got {self.max_tries}")

@@ -42,7 +42,9 @@ class HomeNavConfig:
     map would, while collisions and rendering use the shifted furniture; the start is also free there.
 
     ``clutter``: the unmapped obstacles added to each episode after planning (:class:`ClutterConfig`).
-    ``subgoal_track_radius``: how far from the path the robot's progress along it still counts.
+    ``subgoal_track_radius``: if positive, a sub-goal also counts as passed once the robot, within this
+    distance of the path, has driven past it along the path (``PathProgress``); 0 (the default) turns
+    that off: sub-goals are passed within ``subgoal_radius`` plus their reach (docs/env.md).
     """
 
     layout: tuple[str, ...] = ("living_room",)
@@ -71,7 +73,7 @@ class HomeNavConfig:
     swap_prob: float = 0.0
     plan_on_nominal_layout: bool = False
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
-    subgoal_track_radius: float = 1.0
+    subgoal_track_radius: float = 0.0
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
@@ -105,13 +107,12 @@ class HomeNavConfig:
             raise ValueError(f"appearance: {err}") from None
         positive = (
             "max_steps robot_radius robot_height forward_step turn_deg subgoal_radius goal_radius "
-            "subgoal_spacing planner_iterations planner_min_iterations planner_time_limit camera_height "
-            "subgoal_track_radius"
+            "subgoal_spacing planner_iterations planner_min_iterations planner_time_limit camera_height"
         )
         for name in positive.split():
             if not (_is_number(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
-        for name in ("planning_margin", "min_goal_distance", "jitter_m", "jitter_deg"):
+        for name in ("planning_margin", "min_goal_distance", "jitter_m", "jitter_deg", "subgoal_track_radius"):
             if not (_is_number(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ValueError(f"{name} must be non-negative, got {getattr(self, name)!r}")
         for name in ("camera_pitch_deg", "camera_fov_deg"):

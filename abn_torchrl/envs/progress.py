@@ -12,7 +12,7 @@ class PathProgress:
 
     Progress is the arc length of the robot's projection onto the path, searched from the current
     progress up to ``window_m`` ahead and counted only while the robot is within ``track_radius_m``
-    of the path; it never decreases. A sub-goal is passed when the robot comes within
+    of the path (0: progress is not tracked); it never decreases. A sub-goal is passed when the robot comes within
     ``subgoal_radius_m`` of it (plus its ``reach``: how far away the nearest point is where the
     robot fits, for a sub-goal that clutter covers), or when progress reaches the sub-goal's own
     arc length, which is how a sub-goal behind an unmapped obstacle is passed by driving round it.
@@ -65,9 +65,10 @@ class PathProgress:
     def update(self, position: np.ndarray) -> int:
         """Advance progress and the sub-goal for the robot at ``position``; returns how many
         sub-goals were passed."""
-        arc, distance = self.project(position, self.progress, self.progress + self.window)
-        if distance <= self.track_radius:
-            self.progress = max(self.progress, arc)
+        if self.track_radius > 0:
+            arc, distance = self.project(position, self.progress, self.progress + self.window)
+            if distance <= self.track_radius:
+                self.progress = max(self.progress, arc)
         passed, last = 0, len(self.subgoals) - 1
         while self.index < last and (
             self.progress >= self.subgoal_arcs[self.index]

@@ -94,9 +94,8 @@ def _draw_home(name: str, cfg: ProceduralConfig, rng: np.random.Generator, sourc
     )  # fmt: skip
     obstacles = [box.rect for box in empty.wall_boxes() if box.z0 == 0.0]
     door_zones = [np.array([x, y, hx, hy, yaw]) for x, y, hx, hy, yaw in doors]
-    grid = ClearanceMap(empty.footprints(1.0), empty.bounds, resolution=0.05)
+    grid = ClearanceMap(empty.footprints(1.0), empty.bounds)  # the planner's grid: connected where it plans
     values = grid.values
-    points = np.stack(np.meshgrid(grid.xs, grid.ys, indexing="xy"), axis=-1).reshape(-1, 2)
     wall_sides = _wall_sides(empty)
     placed: list[Furniture] = []
 
@@ -108,7 +107,14 @@ def _draw_home(name: str, cfg: ProceduralConfig, rng: np.random.Generator, sourc
             others = obstacles + door_zones + [p.rect for p in placed]
             if any(rects_overlap(item.rect, other) for other in others):
                 return False
-        candidate = np.minimum(values, items_footprints(tuple(items), 1.0).clearance(points).reshape(values.shape))
+        candidate = values.copy()
+        for item in items:  # only cells within reach of the item can change
+            reach = math.hypot(*item.size[:2]) / 2 + cfg.free_clearance
+            cols = slice(*np.searchsorted(grid.xs, [item.position[0] - reach, item.position[0] + reach]))
+            rows = slice(*np.searchsorted(grid.ys, [item.position[1] - reach, item.position[1] + reach]))
+            window = np.stack(np.meshgrid(grid.xs[cols], grid.ys[rows], indexing="xy"), axis=-1).reshape(-1, 2)
+            near = items_footprints((item,), 1.0).clearance(window).reshape(candidate[rows, cols].shape)
+            candidate[rows, cols] = np.minimum(candidate[rows, cols], near)
         if not _connected(candidate >= cfg.free_clearance):
             return False
         values = candidate

@@ -43,4 +43,5 @@ clutter:                     # unmapped obstacles added after planning: on no ma
   keep_clear_m: 1.0          # no item within this of the start or the goal
   reach_margin_m: 0.04       # the goal stays reachable through gaps of 2 * (robot_radius + this)
   max_tries: 30              # clutter draws per planned episode before start and goal are redrawn
-subgoal_track_radius: 1.0    # progress along the path counts within this distance of it (sub-goals behind an obstacle)
+subgoal_track_radius: 0.0    # > 0: a sub-goal also counts as passed once the robot, within this of the path, has driven
+                             # past it along the path (0: off, see docs/env.md "Sub-goal tracking")

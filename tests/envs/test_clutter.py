@@ -71,12 +71,28 @@ def test_blind_follower_collides_with_the_clutter(cluttered):
     assert crashes >= 6  # at least one item stands on every path; the follower drives the path
 
 
-def test_a_detour_round_a_blocking_item_resumes_the_sub_goals_and_earns_every_r_goal(cluttered):
-    radius = cluttered.config.robot_radius
-    for seed, episode in episodes(cluttered, range(4)):
+def test_a_sub_goal_covered_by_clutter_is_reached_from_where_the_robot_fits(cluttered):
+    radius, covered = cluttered.config.robot_radius, 0
+    for seed, episode in episodes(cluttered, range(12)):
+        fits = episode.world.clearance(episode.subgoals) >= radius
+        assert (episode.subgoal_reach[fits] <= 0.04).all(), seed  # free sub-goals: no reach (up to a grid cell)
+        assert (episode.subgoal_reach[~fits] > 0).all(), seed
+        covered += int((~fits).sum())
+        for point, reach in zip(episode.subgoals[~fits], episode.subgoal_reach[~fits], strict=True):
+            ring = point + reach * np.stack([np.cos(np.linspace(0, 2 * np.pi, 72)), np.sin(np.linspace(0, 2 * np.pi, 72))], 1)
+            near = point + (reach + 0.04) * (ring - point) / max(reach, 1e-9)
+            assert (episode.world.clearance(ring) < radius + 0.04).all()  # nothing nearer fits
+            assert (episode.world.clearance(near) >= radius - 0.04).any()  # and a point that far does
+    assert covered > 0
+
+
+def test_a_detour_round_a_blocking_item_resumes_the_sub_goals_and_earns_every_r_goal():
+    tracked = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, subgoal_track_radius=1.0, **SMALL)
+    radius = tracked.config.robot_radius
+    for seed, episode in episodes(tracked, range(4)):
         detour = next(p for m in (0.15, 0.1, 0.06) if (p := _true_map_path(episode, radius + m)) is not None)
-        rewards, indices = _drive(cluttered, seed, detour)
-        assert cluttered.core.progress.index == len(episode.subgoals) - 1
+        rewards, indices = _drive(tracked, seed, detour)
+        assert tracked.core.progress.index == len(episode.subgoals) - 1
         assert indices == sorted(indices)  # the sub-goal sequence only moves on
         goals = [round(r / 30.0) for r in rewards]  # r_goal = 30, the progress term is at most 1 per step
         assert sum(goals) == len(episode.subgoals), f"seed {seed}: {sum(goals)} r_goal for {len(episode.subgoals)}"

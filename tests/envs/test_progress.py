@@ -13,7 +13,8 @@ STRAIGHT = np.array([[0.0, 0.0], [4.0, 0.0]])
 
 def tracker(path, **kwargs) -> PathProgress:
     options = {"subgoal_radius_m": 0.2, "track_radius_m": 1.0, "window_m": 2.0, **kwargs}
-    return PathProgress(path, split_path(path, 1.0), **options)
+    reach = options.pop("reach", None)
+    return PathProgress(path, split_path(path, 1.0), reach=reach, **options)
 
 
 def test_sub_goal_arcs_lie_along_the_path():
@@ -36,6 +37,13 @@ def test_progress_does_not_count_far_from_the_path_nor_go_back():
     progress.update(np.array([1.5, 0.0]))
     progress.update(np.array([0.2, 0.0]))  # driving back keeps the progress made
     assert progress.progress == pytest.approx(1.5) and progress.index == 1
+
+
+def test_without_tracking_only_the_radius_and_the_reach_pass_a_sub_goal():
+    progress = tracker(STRAIGHT, track_radius_m=0.0, reach=np.array([0.0, 0.3, 0.0, 0.0]))
+    assert progress.update(np.array([1.3, 0.5])) == 0  # past sub-goal 0, but 0.58 m from it
+    assert progress.update(np.array([1.1, 0.1])) == 1
+    assert progress.update(np.array([2.0, 0.45])) == 1  # sub-goal 1 is covered: reached from 0.2 + 0.3 m
 
 
 def test_the_radius_rule_still_passes_a_sub_goal_at_a_corner():

@@ -9,7 +9,9 @@ from collections import Counter
 import numpy as np
 import pytest
 import yaml
+from omegaconf import OmegaConf
 
+from abn_torchrl.config import CONF_DIR
 from abn_torchrl.scene import Furniture, Layout, LayoutError, available_layouts, load_layout, parse_layout
 from abn_torchrl.scene.geometry import rect_corners, rects_overlap
 from abn_torchrl.scene.layout import DOOR_HEIGHT
@@ -52,9 +54,10 @@ def solid_wall_rects(layout: Layout) -> list[np.ndarray]:
 # --- shipped layouts ---------------------------------------------------------------------------
 
 
-def test_shipped_layouts_include_empty_room_and_three_homes():
+def test_shipped_layouts_include_empty_room_and_the_seen_and_unseen_homes():
     assert "empty_room" in available_layouts()
-    assert len(HOME_LAYOUTS) == 3
+    homes = OmegaConf.load(CONF_DIR / "homes" / "default.yaml")
+    assert sorted(HOME_LAYOUTS) == sorted([*homes.seen, *homes.unseen]) and not set(homes.seen) & set(homes.unseen)
 
 
 @pytest.mark.parametrize("name", available_layouts())

@@ -17,7 +17,8 @@ from abn_torchrl.transforms import CLASS_COLORS, INPUT_TYPES, SegmentationToImag
 
 H, W = 4, 5
 IMAGE_SIZE = 16
-CHANNELS = {"rgb": 3, "depth": 1, "semantic": 3}
+CHANNELS = {"rgb": 3, "depth": 1, "semantic": 3, "blind": 1}
+CAMERAS = [name for name in INPUT_TYPES if name != "blind"]
 # every class appears; row i, column j holds (i + j) % 3
 SEMANTIC = (torch.arange(H)[:, None] + torch.arange(W)[None, :]).remainder(3).to(torch.uint8)
 
@@ -147,12 +148,19 @@ RAW_SPECS = {
 }
 
 
-@pytest.mark.parametrize("input_type", INPUT_TYPES)
+@pytest.mark.parametrize("input_type", CAMERAS)
 def test_select_input_spec_is_a_unit_bounded_float_image(input_type):
     key, spec = RAW_SPECS[input_type]
     out = SelectInput(input_type).transform_observation_spec(Composite({key: spec}))["image"]
     assert out.shape == (CHANNELS[input_type], H, W) and out.dtype == torch.float32
     assert (out.space.low == 0).all() and (out.space.high == 1).all()
+
+
+def test_blind_input_is_a_constant_zero_image_of_the_configured_size():
+    spec = SelectInput("blind", image_size=8).transform_observation_spec(Composite(subgoal=Unbounded(shape=(2,))))
+    assert spec["image"].shape == (1, 8, 8)
+    out = apply(SelectInput("blind", image_size=8), subgoal=torch.tensor([0.3, 1.2]))
+    assert out["image"].shape == (1, 8, 8) and not out["image"].any()
 
 
 def test_select_rgb_spec_moves_channels_first_with_a_batch():
@@ -182,13 +190,15 @@ def test_non_positive_max_depth_is_rejected():
 
 def network_transforms(input_type: str) -> Compose:
     steps = [SegmentationToImage("onehot")] if input_type == "semantic" else []
-    return Compose(*steps, SubgoalEncoding(max_distance=2.0), SelectInput(input_type, max_depth=5.0))
+    select = SelectInput(input_type, max_depth=5.0, image_size=IMAGE_SIZE)
+    return Compose(*steps, SubgoalEncoding(max_distance=2.0), select)
 
 
 @pytest.fixture(scope="module", params=INPUT_TYPES)
 def env(request):
     input_type = request.param
-    base = HomeNavEnv("empty_room", sensors=(input_type,), image_size=IMAGE_SIZE, planner_iterations=300, seed=0)
+    sensors = () if input_type == "blind" else (input_type,)
+    base = HomeNavEnv("empty_room", sensors=sensors, image_size=IMAGE_SIZE, planner_iterations=300, seed=0)
     return input_type, TransformedEnv(base, network_transforms(input_type))
 
 
@@ -211,6 +221,9 @@ def test_reset_image_is_computed_from_the_rendered_sensor(env):
         expected = td["rgb"].permute(2, 0, 1).float() / 255
     elif input_type == "depth":
         expected = (td["depth"] / 5.0).clamp(0, 1)
+    elif input_type == "blind":
+        assert not {"rgb", "depth", "semantic"} & set(td.keys())  # no camera is rendered
+        expected = torch.zeros(1, IMAGE_SIZE, IMAGE_SIZE)
     else:
         expected = torch.nn.functional.one_hot(td["semantic"].long(), 3).permute(2, 0, 1).float()
     torch.testing.assert_close(td["image"], expected)
@@ -254,7 +267,7 @@ def env_config(**overrides) -> dict:
 @pytest.mark.parametrize("input_type", INPUT_TYPES)
 def test_make_env_builds_a_checked_env_for_each_input(input_type):
     env = make_env(env_config(input=input_type), seed=0)
-    assert env.base_env.config.sensors == (input_type,)
+    assert env.base_env.config.sensors == (() if input_type == "blind" else (input_type,))
     td = env.reset()
     assert td["image"].shape == (CHANNELS[input_type], IMAGE_SIZE, IMAGE_SIZE)
     assert td["subgoal_features"].shape == (2,)
