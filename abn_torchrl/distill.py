@@ -173,12 +173,14 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
     encode = SubgoalEncoding(env_cfg.get("subgoal_max_distance", 2.0))
     labels = ["angle 0 (ahead)", "+pi/4 (front left)", "-pi/4 (front right)"]
     angles = [0.0, math.pi / 4, -math.pi / 4]
-    images = val["image"][sweep_picks(val["collector", "traj_ids"], cfg.maps.sweep_images)]
+    picks = sweep_picks(val["collector", "traj_ids"], cfg.maps.sweep_images)
+    images, kept = val["image"][picks], val["subgoal_features"][picks, 2:]  # kept: e.g. the previous action
     sweeps, sweep_actions = [], []
     with torch.no_grad():
         for angle in angles:
             raw = torch.tensor([angle, cfg.maps.sweep_distance_m]).expand(len(images), 2)
             encoded = encode(TensorDict({"subgoal": raw}, [len(images)]))["subgoal_features"]
+            encoded = torch.cat([encoded, kept], dim=-1)
             result = policy(TensorDict({"image": images, "subgoal_features": encoded}, [len(images)]))
             sweeps.append(result["attention_map"])
             sweep_actions.append(result["action"])

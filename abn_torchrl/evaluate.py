@@ -28,7 +28,13 @@ from tqdm import tqdm
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError
-from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_number, require_positive_int
+from abn_torchrl.config import (
+    ConfigError,
+    require_choices,
+    require_disjoint_seeds,
+    require_number,
+    require_positive_int,
+)
 from abn_torchrl.envs import SubgoalFollower, make_env
 from abn_torchrl.envs.counterfactual import CameraReliance
 from abn_torchrl.envs.evaluation import base_env, run_trial, summarize

@@ -128,6 +128,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
         subgoal_channels=cfg.model.subgoal_channels,
         hidden=cfg.model.hidden,
         image_size=env_config.image_size,
+        subgoal_scalars=2 + 3 * bool(transform.get("previous_action", False)),
     )
 
 

@@ -55,8 +55,9 @@ def main() -> None:
             errors.append(f"step {step}: {type(err).__name__}: {err}")
             core.reset()
     elapsed = time.perf_counter() - start
-    print(f"machine: {platform.node()} ({platform.processor() or platform.machine()}), camera {'on' if args.render else 'off'}")
-    print(f"{args.steps} random steps, {resets} episodes over {len(homes)} of {args.homes} procedural homes with clutter")
+    camera = "on" if args.render else "off"
+    print(f"machine: {platform.node()} ({platform.processor() or platform.machine()}), camera {camera}")
+    print(f"{args.steps} random steps, {resets} episodes in {len(homes)} of {args.homes} procedural homes with clutter")
     print(f"poses inside an obstacle: {inside}; exceptions: {len(errors)}")
     print(f"{args.steps / elapsed:.0f} steps/s, {resets / elapsed:.1f} resets/s ({elapsed:.0f} s, resets included)")
     for error in errors[:5]:

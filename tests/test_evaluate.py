@@ -65,7 +65,8 @@ def test_seen_unseen_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segn
     assert unseen["layouts"] == ["studio_flat", "kitchen_diner", "hall_office"]
     assert real["layouts"] == seen["layouts"] == ["living_room", "living_dining", "bedroom_corridor"]
     assert real["segnet"] == str(tiny_segnet) and seen["segnet"] is None
-    assert [t["seed"] for t in seen["trials_detail"]] == [t["seed"] for t in real["trials_detail"]] == [2000000, 2000001]
+    seeds = [t["seed"] for t in seen["trials_detail"]]
+    assert seeds == [t["seed"] for t in real["trials_detail"]] == [2000000, 2000001]
     follower = by_row["follower", "seen"]
     assert follower["checkpoint"] is None and follower["input"] == "blind"
     assert follower["collisions"] == follower["clutter_collisions"] == 2  # the clutter on the path stops it
@@ -141,7 +142,8 @@ def test_trials_on_the_segnet_views_are_refused(tiny_dqn_run, tiny_segnet):
     validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"))  # just below
 
 
-@pytest.mark.parametrize(("overrides", "columns"), [([], ["seen", "unseen", "real"]), (["env.appearance=real"], ["real"]),
+@pytest.mark.parametrize(("overrides", "columns"), [([], ["seen", "unseen", "real"]),
+                                                    (["env.appearance=real"], ["real"]),
                                                     (["env.appearance=sim"], ["seen", "unseen"]),
                                                     (["columns=[seen]"], ["seen"])])  # fmt: skip
 def test_env_appearance_on_the_command_line_picks_one_column(overrides, columns):

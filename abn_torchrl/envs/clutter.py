@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -50,7 +49,7 @@ class ClutterConfig:
             if not isinstance(value, int) or isinstance(value, bool) or value < 0:
                 raise ValueError(f"clutter.{name} must be a non-negative integer, got {value!r}")
         if self.enabled and self.min_count > self.max_count:
-            raise ValueError(f"clutter.min_count ({self.min_count}) must not exceed clutter.max_count ({self.max_count})")
+            raise ValueError(f"clutter.min_count ({self.min_count}) must not exceed max_count ({self.max_count})")
         if self.max_tries < 1:
             raise ValueError(f"clutter.max_tries must be at least 1, got {self.max_tries}")
         unknown = [kind for kind in self.kinds if kind not in CLUTTER_KINDS]
@@ -77,7 +76,8 @@ def _along(path: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray]:
 
 def densify(path: np.ndarray, step: float = 0.02) -> np.ndarray:
     """Points along a polyline no more than ``step`` apart (its vertices included)."""
-    pieces = [np.linspace(a, b, max(2, math.ceil(np.linalg.norm(b - a) / step) + 1)) for a, b in zip(path[:-1], path[1:], strict=True)]
+    pieces = [np.linspace(a, b, max(2, math.ceil(np.linalg.norm(b - a) / step) + 1))
+              for a, b in zip(path[:-1], path[1:], strict=True)]  # fmt: skip
     return np.concatenate(pieces)
 
 
@@ -126,7 +126,8 @@ class ClutterPlacer:
             spec = CLUTTER_KINDS[kind]
             size = tuple(float(v) for v in rng.uniform(spec.size_min, spec.size_max))
             point, normal = _along(path, float(rng.uniform(0.0, length)))
-            offset = rng.uniform(-cfg.lateral_m, cfg.lateral_m) if blocking else rng.uniform(-cfg.near_path_m, cfg.near_path_m)
+            spread = cfg.lateral_m if blocking else cfg.near_path_m
+            offset = rng.uniform(-spread, spread)
             centre = point + offset * normal
             item = Furniture(
                 kind, (float(centre[0]), float(centre[1])), float(rng.uniform(-math.pi, math.pi)), size,
@@ -134,7 +135,9 @@ class ClutterPlacer:
             )  # fmt: skip
             if not self._fits(item, layout, start, goal, obstacles, placed):
                 continue
-            if not blocking or (items_footprints((item,), self.robot_height).clearance(dense_path) < self.robot_radius).any():
+            if not blocking:
+                return item
+            if (items_footprints((item,), self.robot_height).clearance(dense_path) < self.robot_radius).any():
                 return item
         return None
 
@@ -188,7 +191,3 @@ def _cell(clearance: ClearanceMap, point) -> tuple[int, int]:
     row = min(int((point[1] - clearance.bounds[2]) / clearance.resolution), len(clearance.ys) - 1)
     return row, col
 
-
-def with_clutter(layout: Layout, clutter: tuple[Furniture, ...]) -> Layout:
-    """``layout`` with the episode's clutter in it."""
-    return dataclasses.replace(layout, clutter=clutter) if clutter else layout

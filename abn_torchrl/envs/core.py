@@ -32,6 +32,11 @@ class Rewards:
     dist_scale: float = 4.0
     step: float = 0.0
 
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            if not _is_number(getattr(self, f.name)):
+                raise ValueError(f"rewards.{f.name} must be a number, got {getattr(self, f.name)!r}")
+
 
 @dataclass(frozen=True)
 class HomeNavConfig:
@@ -79,21 +84,8 @@ class HomeNavConfig:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
         object.__setattr__(self, "layout", layouts)
         object.__setattr__(self, "sensors", (self.sensors,) if isinstance(self.sensors, str) else tuple(self.sensors))
-        if isinstance(self.rewards, Mapping):
-            object.__setattr__(self, "rewards", dict(self.rewards))
-            unknown = sorted(set(self.rewards) - {f.name for f in dataclasses.fields(Rewards)})
-            if unknown:
-                raise ValueError(f"rewards: unknown keys {unknown}")
-            for name, value in self.rewards.items():
-                if not _is_number(value):
-                    raise ValueError(f"rewards.{name} must be a number, got {value!r}")
-            object.__setattr__(self, "rewards", Rewards(**self.rewards))
-        if isinstance(self.clutter, Mapping):
-            object.__setattr__(self, "clutter", dict(self.clutter))
-            unknown = sorted(set(self.clutter) - {f.name for f in dataclasses.fields(ClutterConfig)})
-            if unknown:
-                raise ValueError(f"clutter: unknown keys {unknown}")
-            object.__setattr__(self, "clutter", ClutterConfig(**self.clutter))
+        object.__setattr__(self, "rewards", _nested(self.rewards, Rewards, "rewards"))
+        object.__setattr__(self, "clutter", _nested(self.clutter, ClutterConfig, "clutter"))
         if not layouts:
             raise ValueError("layout: give at least one layout name")
         unknown = [s for s in self.sensors if s not in SENSORS]
@@ -160,6 +152,17 @@ def _is_number(value: object) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
 
+def _nested(value: object, cls: type, key: str) -> object:
+    """A nested options dataclass (``cls``) from a mapping such as a config node; an unknown key is
+    an error naming ``key``."""
+    if not isinstance(value, Mapping):
+        return value
+    unknown = sorted(set(value) - {f.name for f in dataclasses.fields(cls)})
+    if unknown:
+        raise ValueError(f"{key}: unknown keys {unknown}")
+    return cls(**dict(value))
+
+
 def _wrap_angle(angle: float) -> float:
     """Wrap to (-pi, pi]."""
     wrapped = math.remainder(angle, 2 * math.pi)
@@ -186,7 +189,9 @@ class HomeNavCore:
         self._check_fixed_endpoints()
         self._worlds = {id(layout): World(layout, cfg.robot_height) for layout in self.layouts}
         clutter = ClutterPlacer(cfg.clutter, cfg.robot_radius, cfg.robot_height) if cfg.clutter.enabled else None
-        self.sampler = EpisodeSampler(cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner, clutter)
+        self.sampler = EpisodeSampler(
+            cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner, clutter
+        )
         self.renderer = HomeRenderer(cfg.camera, get_appearance(cfg.appearance))
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]

@@ -15,9 +15,16 @@ from abn_torchrl.envs.core import HomeNavConfig
 from abn_torchrl.envs.home_nav import HomeNavEnv
 from abn_torchrl.scene.homes import load_homes
 from abn_torchrl.scene.layout import LayoutError
-from abn_torchrl.transforms import INPUT_TYPES, SegmentationToImage, SegNetSegmentation, SelectInput, SubgoalEncoding
+from abn_torchrl.transforms import (
+    INPUT_TYPES,
+    PreviousAction,
+    SegmentationToImage,
+    SegNetSegmentation,
+    SelectInput,
+    SubgoalEncoding,
+)
 
-TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors")
+TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors", "previous_action")
 
 
 def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig, dict[str, Any]]:
@@ -43,6 +50,8 @@ def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig
             load_homes(name)
         except LayoutError as err:
             raise ConfigError(f"env.layout: {err}") from None
+    if not isinstance(transform.get("previous_action", False), bool):
+        raise ConfigError(f"env.previous_action must be true or false, got {transform['previous_action']!r}")
     for key in ("subgoal_max_distance", "max_depth"):
         if key in transform and not transform[key] > 0:
             raise ConfigError(f"env.{key} must be positive, got {transform[key]!r}")
@@ -67,6 +76,10 @@ def make_env(
             options["sensors"] = tuple(dict.fromkeys("rgb" if name == "semantic" else name for name in config.sensors))
             steps.append(SegNetSegmentation(segnet))
         steps.append(SegmentationToImage(transform.get("semantic_encoding", "onehot")))
-    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0)))
-    steps.append(SelectInput(transform["input"], max_depth=transform.get("max_depth", 5.0), image_size=config.image_size))
+    previous = "previous_action" if transform.get("previous_action", False) else None
+    if previous:
+        steps.append(PreviousAction(out_key=previous))
+    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), previous_action_key=previous))
+    max_depth = transform.get("max_depth", 5.0)
+    steps.append(SelectInput(transform["input"], max_depth=max_depth, image_size=config.image_size))
     return TransformedEnv(HomeNavEnv(seed=seed, **options), Compose(*steps))

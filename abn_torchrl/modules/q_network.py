@@ -39,6 +39,7 @@ class NavQNetwork(nn.Module):
         subgoal_channels: number of sub-goal maps.
         hidden: width of the head's fully connected layer.
         image_size: input side, to size the head.
+        subgoal_scalars: length of the sub-goal vector (2, or 5 with the previous action appended).
 
     Examples:
         >>> net = NavQNetwork(in_channels=3)
@@ -54,6 +55,7 @@ class NavQNetwork(nn.Module):
         subgoal_channels: int = 8,
         hidden: int = 256,
         image_size: int = 64,
+        subgoal_scalars: int = 2,
     ) -> None:
         super().__init__()
         layers, previous = [], in_channels
@@ -62,7 +64,7 @@ class NavQNetwork(nn.Module):
             layers += [nn.Conv2d(previous, width, kernel, stride=2, padding=kernel // 2), nn.ReLU()]
             previous = width
         self.trunk = nn.Sequential(*layers)
-        self.subgoal_maps = SubgoalMaps(2, subgoal_channels)
+        self.subgoal_maps = SubgoalMaps(subgoal_scalars, subgoal_channels)
         self.feature_channels = previous + subgoal_channels
         with torch.no_grad():
             self.feature_size = tuple(self.trunk(torch.zeros(1, in_channels, image_size, image_size)).shape[-2:])

@@ -7,8 +7,8 @@ noisy camera. Textures are generated here from seeds; nothing is downloaded.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np

@@ -82,7 +82,7 @@ def generate_home(name: str, config: ProceduralConfig, rng: np.random.Generator,
         layout = _draw_home(name, config, rng, source)
         if layout is not None:
             return layout
-    raise LayoutError(f"{source}: no valid home in {config.max_tries} draws; widen the room sizes or use less furniture")
+    raise LayoutError(f"{source}: no valid home in {config.max_tries} draws; widen the rooms or use less furniture")
 
 
 def _draw_home(name: str, cfg: ProceduralConfig, rng: np.random.Generator, source: str) -> Layout | None:
@@ -147,8 +147,8 @@ def _draw_home(name: str, cfg: ProceduralConfig, rng: np.random.Generator, sourc
     data = {
         "name": name, "size": [sx, sy], "wall_height": cfg.wall_height, "wall_thickness": cfg.wall_thickness,
         "walls": walls,
-        "furniture": [{"kind": f.kind, "position": list(f.position), "yaw_deg": math.degrees(f.yaw), "size": list(f.size)}
-                      for f in placed],
+        "furniture": [{"kind": f.kind, "position": list(f.position), "yaw_deg": math.degrees(f.yaw),
+                       "size": list(f.size)} for f in placed],
     }  # fmt: skip
     return parse_layout(data, source=source)
 
@@ -183,7 +183,8 @@ def _partitions(sx: float, sy: float, count: int, cfg: ProceduralConfig, rng: np
         length = math.dist(start, end)
         width = float(rng.uniform(*cfg.door_width))
         a = float(round(rng.uniform(0.3, length - 0.3 - width), 2))
-        walls.append({"start": list(start), "end": list(end), "thickness": cfg.wall_thickness, "doors": [[a, a + width]]})
+        walls.append({"start": list(start), "end": list(end), "thickness": cfg.wall_thickness,
+                      "doors": [[a, a + width]]})  # fmt: skip
         direction = np.subtract(end, start) / length
         centre = np.asarray(start) + direction * (a + width / 2)
         zones.append((*centre, width / 2 + 0.1, 1.0, math.atan2(direction[1], direction[0])))

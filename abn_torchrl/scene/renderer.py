@@ -93,7 +93,8 @@ class HomeRenderer:
 
     The SAPIEN scene and camera live as long as this object; :meth:`load` swaps the layout by
     rebuilding the actors in place (milliseconds), avoiding the seconds-long first render of a new
-    scene; clutter items are entities of their own, replaced without touching the home. Semantic ids come from a lookup table from entity id to class filled while building.
+    scene; clutter items are entities of their own, replaced without touching the home. Semantic
+    ids come from a lookup table from entity id to class filled while building.
     """
 
     def __init__(self, camera: CameraConfig, appearance: Appearance) -> None:
@@ -181,7 +182,8 @@ class HomeRenderer:
     def clutter_hidden(self, indices: Iterable[int] | None = None):
         """Render as if the clutter items ``indices`` (all by default) were not there: they are moved
         under the floor for the block, then put back (no rebuild, ids unchanged)."""
-        entities = [self._clutter_entities[i] for i in (range(len(self._clutter_entities)) if indices is None else indices)]
+        chosen = range(len(self._clutter_entities)) if indices is None else indices
+        entities = [self._clutter_entities[i] for i in chosen]
         poses = [entity.get_pose() for entity in entities]
         try:
             for entity, pose in zip(entities, poses, strict=True):

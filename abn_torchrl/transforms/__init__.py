@@ -1,6 +1,7 @@
 """Transforms from the env's raw observations to the network's inputs."""
 
 from abn_torchrl.transforms.input_select import INPUT_TYPES, SelectInput
+from abn_torchrl.transforms.previous_action import PreviousAction
 from abn_torchrl.transforms.segmentation import CLASS_COLORS, ENCODINGS, SegmentationToImage
 from abn_torchrl.transforms.segnet import SegNetSegmentation
 from abn_torchrl.transforms.subgoal import SubgoalEncoding
@@ -9,6 +10,7 @@ __all__ = [
     "CLASS_COLORS",
     "ENCODINGS",
     "INPUT_TYPES",
+    "PreviousAction",
     "SegNetSegmentation",
     "SegmentationToImage",
     "SelectInput",

@@ -37,7 +37,8 @@ def episodes(env, seeds=SEEDS):
 def test_same_seed_same_clutter_and_the_path_ignores_it(cluttered):
     twin = HomeNavEnv(HOMES, sensors=("semantic",), seed=0, clutter=CLUTTER, **SMALL)
     bare = HomeNavEnv(HOMES, sensors=("semantic",), seed=0, **SMALL)
-    for (seed, episode), (_, again), (_, mapped) in zip(episodes(cluttered), episodes(twin), episodes(bare), strict=True):
+    runs = zip(episodes(cluttered), episodes(twin), episodes(bare), strict=True)
+    for (seed, episode), (_, again), (_, mapped) in runs:
         assert episode.world.layout.clutter == again.world.layout.clutter, seed
         assert episode.world.layout.clutter and not mapped.world.layout.clutter
         assert (episode.start, episode.goal) == (mapped.start, mapped.goal), seed
@@ -79,7 +80,8 @@ def test_a_sub_goal_covered_by_clutter_is_reached_from_where_the_robot_fits(clut
         assert (episode.subgoal_reach[~fits] > 0).all(), seed
         covered += int((~fits).sum())
         for point, reach in zip(episode.subgoals[~fits], episode.subgoal_reach[~fits], strict=True):
-            ring = point + reach * np.stack([np.cos(np.linspace(0, 2 * np.pi, 72)), np.sin(np.linspace(0, 2 * np.pi, 72))], 1)
+            angles = np.linspace(0, 2 * np.pi, 72)
+            ring = point + reach * np.stack([np.cos(angles), np.sin(angles)], axis=1)
             near = point + (reach + 0.04) * (ring - point) / max(reach, 1e-9)
             assert (episode.world.clearance(ring) < radius + 0.04).all()  # nothing nearer fits
             assert (episode.world.clearance(near) >= radius - 0.04).any()  # and a point that far does
