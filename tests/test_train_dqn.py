@@ -10,7 +10,7 @@ from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkp
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
-from abn_torchrl.train_dqn import load_dqn, train, validate
+from abn_torchrl.train_dqn import load_dqn, load_dqn_network, train, validate
 
 TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
@@ -38,6 +38,22 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
     env = make_env(dict(saved_cfg.env))
     td = actor(env.reset())
     assert td["action"].item() in (0, 1, 2)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "channels", "scalars"),
+    [(["env.input=blind"], 1, 2), (["env.previous_action=true"], 3, 5), (["train.collector=multiasync"], 3, 2)],
+)
+def test_blind_memory_and_async_variants_train_and_load(compose_config, tmp_path, overrides, channels, scalars):
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1", *overrides])
+    validate(cfg)
+    summary = train(cfg, tmp_path)
+    assert summary["frames"] >= 128 and summary["updates"] > 0
+    assert summary["timing_since_start"]["update_s"] > 0
+    network, saved_cfg = load_dqn_network(tmp_path / "checkpoints" / "dqn.pt")
+    assert network.trunk[0].in_channels == channels and network.subgoal_maps.conv.in_channels == scalars
+    td = load_dqn(tmp_path / "checkpoints" / "dqn.pt")[0](make_env(dict(saved_cfg.env)).reset())
+    assert td["image"].shape[0] == channels and td["subgoal_features"].shape == (scalars,)
 
 
 def test_resume_continues_frames_optimiser_and_exploration(compose_config, tmp_path):

@@ -152,15 +152,15 @@ class ClutterPlacer:
         return not any(rects_overlap(item.rect, other) for other in [*obstacles, *(p.rect for p in placed)])
 
     def _true_clearance(self, clearance: ClearanceMap, items) -> np.ndarray:
-        """The clearance grid of the true map: ``clearance`` (the home) with the clutter ``items`` added."""
-        clutter = items_footprints(tuple(items), self.robot_height)
-        grid_x, grid_y = np.meshgrid(clearance.xs, clearance.ys, indexing="xy")
-        near = np.zeros(clearance.values.shape, dtype=bool)
-        for item in items:  # only cells near an item can change
-            radius = math.hypot(item.size[0], item.size[1]) / 2 + self.robot_radius + self.config.reach_margin_m
-            near |= np.hypot(grid_x - item.position[0], grid_y - item.position[1]) < radius
+        """The clearance grid of the true map: ``clearance`` (the home) with the clutter ``items`` added;
+        only the cells within reach of an item are recomputed."""
         values = clearance.values.copy()
-        values[near] = np.minimum(values[near], clutter.clearance(np.stack([grid_x[near], grid_y[near]], axis=1)))
+        for item in items:
+            reach = math.hypot(item.size[0], item.size[1]) / 2 + self.robot_radius + self.config.reach_margin_m
+            rows, cols = _window(clearance, item.position, reach)
+            points = np.stack(np.meshgrid(clearance.xs[cols], clearance.ys[rows], indexing="xy"), axis=-1)
+            near = items_footprints((item,), self.robot_height).clearance(points.reshape(-1, 2))
+            values[rows, cols] = np.minimum(values[rows, cols], near.reshape(points.shape[:2]))
         return values
 
     def _goal_reachable(self, clearance: ClearanceMap, items: list[Furniture], start, goal) -> bool:
@@ -175,15 +175,23 @@ class ClutterPlacer:
         sub-goal itself): a sub-goal inside or beside an item is reached from that far."""
         free = self._true_clearance(clearance, items) >= self.robot_radius
         reach = np.zeros(len(subgoals))
-        if not items:
-            return reach
-        distance, (rows, cols) = ndimage.distance_transform_edt(~free, return_indices=True)
+        search = max((math.hypot(item.size[0], item.size[1]) / 2 for item in items), default=0.0) + self.robot_radius
         for i, point in enumerate(subgoals):
-            cell = _cell(clearance, point)
-            if distance[cell] > 0:
-                nearest = np.array([clearance.xs[cols[cell]], clearance.ys[rows[cell]]])
-                reach[i] = float(np.linalg.norm(nearest - point))
+            if free[_cell(clearance, point)]:
+                continue
+            rows, cols = _window(clearance, point, search)
+            ys, xs = np.nonzero(free[rows, cols])
+            if len(xs):
+                distances = np.hypot(clearance.xs[cols][xs] - point[0], clearance.ys[rows][ys] - point[1])
+                reach[i] = float(distances.min())
         return reach
+
+
+def _window(clearance: ClearanceMap, centre, radius: float) -> tuple[slice, slice]:
+    """Row and column slices of the grid cells within ``radius`` (a square) of ``centre``."""
+    cols = slice(*np.searchsorted(clearance.xs, [centre[0] - radius, centre[0] + radius]))
+    rows = slice(*np.searchsorted(clearance.ys, [centre[1] - radius, centre[1] + radius]))
+    return rows, cols
 
 
 def _cell(clearance: ClearanceMap, point) -> tuple[int, int]:

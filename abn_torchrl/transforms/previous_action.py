@@ -28,7 +28,10 @@ class PreviousAction(Transform):
         self.action_key = action_key
 
     def _call(self, next_tensordict: TensorDictBase) -> TensorDictBase:
-        return next_tensordict  # set by _step and _reset; a re-transformed observation keeps its own
+        return next_tensordict  # set by _step and _reset
+
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        return tensordict  # a re-transformed observation (e.g. a counterfactual render) keeps its own
 
     def _step(self, tensordict: TensorDictBase, next_tensordict: TensorDictBase) -> TensorDictBase:
         action = tensordict.get(self.action_key)

@@ -45,6 +45,9 @@ class SubgoalEncoding(Transform):
         next_tensordict.set(self.out_keys[0], features)
         return next_tensordict
 
+    def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
+        return self._call(tensordict)
+
     def _reset(self, tensordict: TensorDictBase, tensordict_reset: TensorDictBase) -> TensorDictBase:
         return self._call(tensordict_reset)
 
