@@ -39,7 +39,7 @@ class ClutterConfig:
     lateral_m: float = 0.3
     near_path_m: float = 1.2
     keep_clear_m: float = 1.0
-    reach_margin_m: float = 0.04
+    reach_margin_m: float = 0.15
     max_tries: int = 30
 
     def __post_init__(self) -> None:

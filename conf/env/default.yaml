@@ -42,7 +42,8 @@ clutter:                     # unmapped obstacles added after planning: on no ma
   lateral_m: 0.3             # a blocking item's centre within this of the path (and the robot driving the path touches it)
   near_path_m: 1.2           # the other items' centres within this of the path
   keep_clear_m: 1.0          # no item within this of the start or the goal
-  reach_margin_m: 0.04       # the goal stays reachable through gaps of 2 * (robot_radius + this)
+  reach_margin_m: 0.15       # the goal stays reachable through gaps of 2 * (robot_radius + this): 0.74 m, wide
+                             # enough for 0.25 m steps and 22.5 deg turns (0.04 left gaps no agent passed)
   max_tries: 30              # clutter draws per planned episode before start and goal are redrawn
 subgoal_track_radius: 0.0    # > 0: a sub-goal also counts as passed once the robot, within this of the path, has driven
                              # past it along the path (0: off, see docs/env.md "Sub-goal tracking")
