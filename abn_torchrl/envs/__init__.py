@@ -1,5 +1,6 @@
 """Environments: the SAPIEN home navigation task as a TorchRL env and as a Gymnasium env."""
 
+from abn_torchrl.envs.clutter import ClutterConfig
 from abn_torchrl.envs.core import ACTION_NAMES, HomeNavConfig, HomeNavCore, Rewards
 from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
 from abn_torchrl.envs.factory import make_env
@@ -9,6 +10,7 @@ from abn_torchrl.envs.home_nav import HomeNavEnv
 
 __all__ = [
     "ACTION_NAMES",
+    "ClutterConfig",
     "Episode",
     "EpisodeSampler",
     "HomeNavConfig",
