@@ -54,17 +54,7 @@ def make_collector(
     ``len(worker_kwargs)`` workers; worker i builds its env with ``env_fn(**worker_kwargs[i])``."""
     if kind == "ray":
         return ReservedRayCollector.start(env_fn, policy, worker_kwargs, frames_per_batch, total_frames, ray_cfg)
-    if kind == "multiasync":
-        return MultiAsyncCollector(
-            [env_fn] * len(worker_kwargs),
-            policy,
-            create_env_kwargs=worker_kwargs,
-            frames_per_batch=frames_per_batch,
-            total_frames=total_frames,
-            auto_register_policy_transforms=False,
-            weight_sync_schemes={"policy": SharedMemWeightSyncScheme(atomic=True)},
-        )
-    if len(worker_kwargs) == 1:
+    if kind == "multisync" and len(worker_kwargs) == 1:
         return Collector(
             env_fn,
             policy,
@@ -73,7 +63,8 @@ def make_collector(
             total_frames=total_frames,
             auto_register_policy_transforms=False,
         )
-    return MultiSyncCollector(
+    collector_class = MultiAsyncCollector if kind == "multiasync" else MultiSyncCollector
+    return collector_class(
         [env_fn] * len(worker_kwargs),
         policy,
         create_env_kwargs=worker_kwargs,
