@@ -40,17 +40,19 @@ from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork, make_q_actor
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
-from abn_torchrl.transforms import SelectInput
+from abn_torchrl.transforms import SelectInput, WorkerMultiStep, split_streams
+from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
 STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
+MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
 CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon", "eval_success_rate", "eval_spl"]
 # a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
 # RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
 TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
-RESUMABLE_KEYS = ("train.frames", "train.num_workers", "train.collector", "train.ray", "train.torch_threads",
-                  "train.eval_every_frames", "train.checkpoint_every_frames")  # fmt: skip
+RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "train.collector", "train.ray",
+                  "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames")  # fmt: skip
 
 
 def validate(cfg: DictConfig) -> None:
@@ -62,10 +64,12 @@ def validate(cfg: DictConfig) -> None:
     t = cfg.train
     for key in ("frames", "num_workers", "frames_per_batch", "buffer_size", "batch_size", "updates_per_batch",
                 "target_update_interval", "eval_every_frames", "eval_episodes", "checkpoint_every_frames",
-                "torch_threads", "eps_frames"):  # fmt: skip
+                "torch_threads", "eps_frames", "n_steps"):  # fmt: skip
         require_positive_int(t[key], f"train.{key}")
     for key in ("lr", "grad_clip", "soft_update_tau", "gamma", "eps_init", "eps_end", "learning_starts"):
         require_number(t[key], f"train.{key}")
+    if t.max_minutes is not None and not require_number(t.max_minutes, "train.max_minutes") > 0:
+        raise ConfigError(f"train.max_minutes must be positive or null, got {t.max_minutes!r}")
     for key in ("lr", "grad_clip", "soft_update_tau"):
         if not t[key] > 0:
             raise ConfigError(f"train.{key} must be positive, got {t[key]!r}")
@@ -227,6 +231,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         target = SoftUpdate(loss, tau=t.soft_update_tau)
     optimizer = torch.optim.Adam(loss.parameters(), lr=t.lr)
     buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
+    multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
 
     frames, updates, wall, best = 0, 0, 0.0, {"success_rate": -1.0, "frames": 0}
     eval_metrics, evaluated_at = {}, None  # the last evaluation and its frame count
@@ -301,9 +306,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     try:
         for batch in collect(collector) if collector is not None else []:
             timing["wait_s"] += time.perf_counter() - mark
+            for stream in split_streams(batch.select(*STORED_KEYS, *[("next", k) for k in STORED_NEXT_KEYS], TRAJ_KEY)):
+                ready = multistep(stream)
+                if ready is not None:
+                    buffer.extend(ready.exclude("collector", *MULTISTEP_EXTRAS))
             batch = batch.reshape(-1)
             frames += batch.numel()
-            buffer.extend(batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS]))
             egreedy.step(batch.numel())
             done = batch["next", "done"].squeeze(-1)
             recent_success = (recent_success + batch["next", "success"][done].squeeze(-1).tolist())[-100:]
@@ -335,6 +343,9 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             if frames >= next_checkpoint:
                 checkpoint()
                 next_checkpoint += t.checkpoint_every_frames
+            if t.max_minutes is not None and wall >= 60 * t.max_minutes:
+                print(f"train.max_minutes ({t.max_minutes}) reached at {frames} frames")
+                break
             progress.update(batch.numel())
             progress.set_postfix(
                 eps=f"{egreedy.eps.item():.2f}",

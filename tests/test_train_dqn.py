@@ -42,7 +42,11 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
 
 @pytest.mark.parametrize(
     ("overrides", "channels", "scalars"),
-    [(["env.input=blind"], 1, 2), (["env.previous_action=true"], 3, 5), (["train.collector=multiasync"], 3, 2)],
+    [
+        (["env.input=blind"], 1, 2),
+        (["env.previous_action=true"], 3, 5),
+        (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
+    ],
 )
 def test_blind_memory_and_async_variants_train_and_load(compose_config, tmp_path, overrides, channels, scalars):
     cfg = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1", *overrides])
@@ -54,6 +58,13 @@ def test_blind_memory_and_async_variants_train_and_load(compose_config, tmp_path
     assert network.trunk[0].in_channels == channels and network.subgoal_maps.conv.in_channels == scalars
     td = load_dqn(tmp_path / "checkpoints" / "dqn.pt")[0](make_env(dict(saved_cfg.env)).reset())
     assert td["image"].shape[0] == channels and td["subgoal_features"].shape == (scalars,)
+
+
+def test_max_minutes_stops_a_run_early_with_an_evaluated_checkpoint(compose_config, tmp_path):
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=100000", "train.num_workers=1", "train.max_minutes=0.001"])
+    summary = train(cfg, tmp_path)
+    assert 0 < summary["frames"] < 1000 and "success_rate" in summary["eval"]
+    assert load_checkpoint(tmp_path, "dqn")["frames"] == summary["frames"]
 
 
 def test_resume_continues_frames_optimiser_and_exploration(compose_config, tmp_path):
@@ -174,6 +185,9 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
         ("env.image_size=0", "env.image_size"),
         ("train.collector=spark", "train.collector"),
         ("env.appearance=real", "env.appearance"),
+        ("train.n_steps=0", "train.n_steps"),
+        ("train.max_minutes=0", "train.max_minutes"),
+        ("train.max_minutes=soon", "train.max_minutes"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):

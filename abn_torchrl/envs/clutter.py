@@ -198,4 +198,3 @@ def _cell(clearance: ClearanceMap, point) -> tuple[int, int]:
     col = min(int((point[0] - clearance.bounds[0]) / clearance.resolution), len(clearance.xs) - 1)
     row = min(int((point[1] - clearance.bounds[2]) / clearance.resolution), len(clearance.ys) - 1)
     return row, col
-

@@ -1,6 +1,7 @@
-"""Transforms from the env's raw observations to the network's inputs."""
+"""Transforms from the env's raw observations to the network's inputs, and the replay buffer's n-step returns."""
 
 from abn_torchrl.transforms.input_select import INPUT_TYPES, SelectInput
+from abn_torchrl.transforms.multistep import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.previous_action import PreviousAction
 from abn_torchrl.transforms.segmentation import CLASS_COLORS, ENCODINGS, SegmentationToImage
 from abn_torchrl.transforms.segnet import SegNetSegmentation
@@ -15,4 +16,6 @@ __all__ = [
     "SegmentationToImage",
     "SelectInput",
     "SubgoalEncoding",
+    "WorkerMultiStep",
+    "split_streams",
 ]

@@ -1,5 +1,6 @@
 # DQN training (python -m abn_torchrl.train_dqn). Frames are env steps summed over workers.
 frames: 300000
+max_minutes: null            # stop (evaluate, checkpoint) once training has run this long, whatever train.frames says
 num_workers: 2               # collector workers (one SAPIEN scene each); 1 with multisync = in-process Collector
 collector: multisync         # multisync | multiasync (processes on this machine; async: workers collect while the learner updates) | ray (torchrl's RayCollector, docs/scale.md)
 ray:                         # used by collector=ray: one Ray actor per worker
@@ -15,6 +16,7 @@ learning_starts: 2000        # frames collected before the first update
 updates_per_batch: 2         # optimiser steps per collected batch
 lr: 5.0e-4
 gamma: 0.99
+n_steps: 1                   # n-step returns (torchrl MultiStepTransform per worker stream); 1: one-step TD as the paper
 double_dqn: true
 loss: smooth_l1              # l2 | smooth_l1 | l1
 target_update: hard          # hard | soft
