@@ -14,7 +14,6 @@ checkpoint's camera reliance is measured on its seen trials. Writes ``navigation
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -37,7 +36,7 @@ from abn_torchrl.config import (
 )
 from abn_torchrl.envs import SubgoalFollower, make_env
 from abn_torchrl.envs.counterfactual import CameraReliance
-from abn_torchrl.envs.evaluation import base_env, run_trial, summarize
+from abn_torchrl.envs.evaluation import base_env, run_trial, success_interval, summarize
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
 from abn_torchrl.record import save_reliance_figure
@@ -180,13 +179,6 @@ def evaluate_baseline(
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
     env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
     return {"checkpoint": None, **evaluate_policy(name, None, env_cfg, column, trials, seed, plots_per_layout, run_dir)}
-
-
-def success_interval(successes: int, trials: int, z: float = 1.96) -> tuple[float, float]:
-    """Wilson score interval (95 % by default) of a success rate: honest at 0 or N successes of few trials."""
-    p, n = successes / trials, trials
-    centre, half = p + z**2 / (2 * n), z * math.sqrt(p * (1 - p) / n + z**2 / (4 * n**2))
-    return max(0.0, (centre - half) / (1 + z**2 / n)), min(1.0, (centre + half) / (1 + z**2 / n))
 
 
 def _cells(result: dict | None, first: int | None) -> dict | None:

@@ -20,7 +20,6 @@ from abn_torchrl.evaluate import (
     evaluate_baseline,
     evaluate_checkpoint,
     evaluate_policy,
-    success_interval,
     validate,
 )
 from abn_torchrl.train_segnet import run as train_segnet_run
@@ -153,10 +152,3 @@ def test_env_appearance_on_the_command_line_picks_one_column(overrides, columns)
 def test_a_missing_checkpoint_is_one_clear_error(tmp_path):
     result = evaluate(f"checkpoint={tmp_path / 'nothing.pt'}", f"hydra.run.dir={tmp_path}")
     assert result.returncode != 0 and "does not exist" in result.stderr and "Traceback" not in result.stderr
-
-
-def test_success_interval_is_the_wilson_score_interval():
-    assert success_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=1e-4)
-    assert success_interval(50, 50) == pytest.approx((0.9287, 1.0), abs=1e-4)
-    low, high = success_interval(44, 50)
-    assert low < 44 / 50 < high and (low, high) == pytest.approx((0.7619, 0.9438), abs=1e-4)

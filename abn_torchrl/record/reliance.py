@@ -8,9 +8,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-from scipy.stats import binomtest  # noqa: E402
 
 from abn_torchrl.atomic import save_figure  # noqa: E402
+from abn_torchrl.envs.evaluation import success_interval  # noqa: E402
 
 
 def save_reliance_figure(results: list[dict], filename: str | Path) -> Path:
@@ -19,7 +19,7 @@ def save_reliance_figure(results: list[dict], filename: str | Path) -> Path:
     fig, ax = plt.subplots(figsize=(6.4, 0.5 * len(rows) + 1.4), dpi=130)
     for i, r in enumerate(rows):
         c = r["camera_reliance"]
-        low, high = binomtest(c["changed"], c["states"]).proportion_ci(method="wilson")
+        low, high = success_interval(c["changed"], c["states"])
         ax.barh(i, c["share"], color="#2a6fdb", alpha=0.8)
         ax.errorbar(c["share"], i, xerr=[[c["share"] - low], [high - c["share"]]], color="k", capsize=3, lw=1)
         ax.text(min(high + 0.02, 0.9), i, f"{c['share']:.2f} (n={c['states']})", va="center", fontsize=7)

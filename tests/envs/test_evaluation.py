@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from abn_torchrl.envs import make_env
-from abn_torchrl.envs.evaluation import run_trials, summarize
+from abn_torchrl.envs.evaluation import run_trials, success_interval, summarize
 from abn_torchrl.modules import NavQNetwork, make_q_actor
 
 ENV = {"input": "semantic", "layout": ["living_room", "bedroom_corridor"], "image_size": 16, "max_steps": 30}
@@ -39,3 +39,10 @@ def test_summary_metrics_by_hand():
     assert metrics["mean_final_distance_m"] == pytest.approx(0.9)
     assert metrics["spl"] == pytest.approx((4.0 / 5.0 + 0.0 + 2.0 / 2.0) / 3)  # l / max(p, l) per success
     assert metrics["mean_episode_length"] == pytest.approx(12.0)
+
+
+def test_success_interval_is_the_wilson_score_interval():
+    assert success_interval(0, 10) == pytest.approx((0.0, 0.2775), abs=1e-4)
+    assert success_interval(50, 50) == pytest.approx((0.9287, 1.0), abs=1e-4)
+    low, high = success_interval(44, 50)
+    assert low < 44 / 50 < high and (low, high) == pytest.approx((0.7619, 0.9438), abs=1e-4)
