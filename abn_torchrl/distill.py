@@ -115,7 +115,7 @@ def train_branch(dqn: NavQNetwork, train: TensorDictBase, val: TensorDictBase, c
     d = cfg.distill
     torch.manual_seed(cfg.seed)
     branch = AttentionBranch(dqn.feature_channels, n_actions=3, hidden=tuple(d.hidden))
-    loss = AttentionBranchLoss(branch, dqn)
+    loss = AttentionBranchLoss(branch)
     optimizer = torch.optim.SGD(loss.parameters(), lr=d.lr, momentum=d.momentum, weight_decay=d.weight_decay)
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimizer, milestones=list(d.milestones), gamma=0.1)
     history, logger = [], CSVLogger(exp_name="distill", log_dir=str(run_dir / "logs"))
@@ -203,6 +203,7 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
 def distill(cfg: DictConfig, run_dir: Path) -> dict:
     torch.set_num_threads(cfg.torch_threads)
     dqn, train_cfg = load_dqn_network(cfg.dqn_checkpoint)
+    dqn.requires_grad_(False)
     env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
     data = collect_dataset(dqn, env_cfg, cfg.distill.frames, cfg.distill.epsilon, cfg.seed)
     train, val = split_by_episode(data, cfg.distill.val_fraction, cfg.seed)

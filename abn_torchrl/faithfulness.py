@@ -340,6 +340,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
     per_run, sanity, meta, episodes = {}, {}, {}, {}
     for name, run in cfg.runs.items():
         dqn, train_cfg = load_dqn_network(run.dqn)
+        dqn.requires_grad_(False)
         branch = load_branch(run.branch, dqn)
         env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
         states = collect_dataset(dqn, env_cfg, e.states, e.epsilon, cfg.seed)

@@ -63,7 +63,7 @@ def upsample(raw_map: torch.Tensor, size: int) -> torch.Tensor:
 
 
 class ExplainedQNetwork(nn.Module):
-    """The frozen DQN and its attention branch in one forward pass.
+    """The DQN and its attention branch in one forward pass (the caller freezes the DQN if it wants it frozen).
 
     Returns the DQN's ``action_value`` and greedy ``action`` (exactly the DQN's), its
     ``chosen_action_value``, the branch's ``attention_logits`` and ``attention_probs``, the raw
@@ -75,8 +75,6 @@ class ExplainedQNetwork(nn.Module):
         if variant not in MAP_VARIANTS:
             raise ValueError(f"map variant must be one of {MAP_VARIANTS}, got {variant!r}")
         self.dqn, self.branch, self.variant = dqn, branch, variant
-        for parameter in dqn.parameters():
-            parameter.requires_grad_(False)
 
     def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> tuple[torch.Tensor, ...]:
         features = self.dqn.features(image, subgoal)

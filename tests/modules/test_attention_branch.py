@@ -8,7 +8,7 @@ from tensordict import TensorDict
 from torchrl.collectors import Collector
 
 from abn_torchrl.envs import make_env
-from abn_torchrl.modules import AttentionBranch, NavQNetwork, attention_map, make_explained_policy
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, attention_map, make_explained_policy
 
 ENV = {"input": "semantic", "layout": ["living_room"], "image_size": 32, "max_steps": 30}
 
@@ -66,6 +66,16 @@ def test_explained_policy_runs_in_rollouts_and_collectors(parts):
     batch = next(iter(collector))
     collector.shutdown()
     assert batch["attention_map"].shape == (16, 32, 32)
+
+
+def test_explaining_leaves_the_dqns_requires_grad_as_it_was(parts):
+    dqn, branch = parts
+    dqn.head.requires_grad_(False)  # a mix, so that neither a freeze nor an unfreeze would pass
+    before = [p.requires_grad for p in dqn.parameters()]
+    assert any(before) and not all(before)
+    ExplainedQNetwork(dqn, branch)
+    make_explained_policy(dqn, branch, variant="action")
+    assert [p.requires_grad for p in dqn.parameters()] == before
 
 
 def test_unknown_map_variant_is_rejected(parts):

@@ -1,10 +1,8 @@
-"""AttentionBranchLoss: keys and set_keys, Q-values from the tensordict or the frozen DQN, the
-frozen-DQN invariant, and learning the DQN's decisions."""
+"""AttentionBranchLoss: keys and set_keys, only the branch's parameters, and learning the DQN's decisions."""
 
 from __future__ import annotations
 
-import copy
-
+import pytest
 import torch
 from tensordict import TensorDict
 
@@ -18,77 +16,72 @@ def make_parts(seed: int = 0):
     return dqn, AttentionBranch(dqn.feature_channels, hidden=(16, 16))
 
 
-def batch(n: int, seed: int = 1) -> TensorDict:
+def states(n: int, seed: int) -> tuple[torch.Tensor, torch.Tensor]:
     generator = torch.Generator().manual_seed(seed)
-    return TensorDict({"image": torch.rand(n, 3, 32, 32, generator=generator),
-                       "subgoal_features": torch.rand(n, 2, generator=generator) * 2 - 1}, [n])  # fmt: skip
+    return torch.rand(n, 3, 32, 32, generator=generator), torch.rand(n, 2, generator=generator) * 2 - 1
+
+
+def batch(dqn: NavQNetwork, n: int, seed: int = 1) -> TensorDict:
+    """States with the frozen DQN's feature maps and Q-values, as the distillation dataset stores them."""
+    image, subgoal = states(n, seed)
+    with torch.no_grad():
+        features = dqn.features(image, subgoal)
+        q_values = dqn.q_values(features)
+    return TensorDict({"dqn_features": features, "action_value": q_values}, [n])
 
 
 def test_output_keys_and_detached_diagnostics():
-    loss = AttentionBranchLoss(*reversed(make_parts()))
-    out = loss(batch(16))
+    dqn, branch = make_parts()
+    loss = AttentionBranchLoss(branch)
+    assert loss.in_keys == ["dqn_features", "action_value"]
+    out = loss(batch(dqn, 16))
     assert set(out.keys()) == {"loss_attention", "agreement", "entropy"}
     assert out["loss_attention"].requires_grad
     assert not out["agreement"].requires_grad and not out["entropy"].requires_grad
     assert 0 <= out["agreement"] <= 1 and 0 <= out["entropy"] <= torch.log(torch.tensor(3.0)) + 1e-5
 
 
-def test_q_values_are_read_from_the_configured_key():
+def test_keys_are_read_from_the_configured_names():
     dqn, branch = make_parts()
-    loss = AttentionBranchLoss(branch, dqn)
-    data = batch(64)
-    features = dqn.features(data["image"], data["subgoal_features"]).detach()
-    logits, _ = branch(features)
-    label = logits.argmax(-1)  # Q-values whose argmax is the branch's own choice -> agreement 1
-    loss.set_keys(action_value="teacher_q")
-    assert "teacher_q" in loss.in_keys and "action_value" not in loss.in_keys
+    loss = AttentionBranchLoss(branch)
+    data = batch(dqn, 64)
+    label = branch(data["dqn_features"])[0].argmax(-1)  # Q-values whose argmax is the branch's choice -> agreement 1
+    loss.set_keys(action_value="teacher_q", features="stored_features")
+    assert loss.in_keys == ["stored_features", "teacher_q"]
     data["teacher_q"] = torch.nn.functional.one_hot(label, 3).float()
+    data["stored_features"] = data.pop("dqn_features")
     assert loss(data)["agreement"] == 1.0
     data["action_value"] = torch.nn.functional.one_hot((label + 1) % 3, 3).float()  # ignored: other key
     assert loss(data)["agreement"] == 1.0
 
 
-def test_missing_q_values_are_computed_by_the_frozen_dqn():
+def test_missing_q_values_or_features_are_an_error():
     dqn, branch = make_parts()
-    loss = AttentionBranchLoss(branch, dqn)
-    data = batch(32)
-    with_q = data.clone()
-    with torch.no_grad():
-        with_q["action_value"] = dqn(data["image"], data["subgoal_features"])
-    torch.testing.assert_close(loss(data)["loss_attention"], loss(with_q)["loss_attention"])
+    loss = AttentionBranchLoss(branch)
+    for key in ("action_value", "dqn_features"):
+        with pytest.raises(KeyError, match=key):
+            loss(batch(dqn, 4).exclude(key))
 
 
-def test_the_dqn_is_frozen_and_not_a_parameter_of_the_loss():
+def test_only_the_branch_is_a_parameter_of_the_loss():
     dqn, branch = make_parts()
-    before = copy.deepcopy(dqn.state_dict())
-    loss = AttentionBranchLoss(branch, dqn)
-    dqn_params = {id(p) for p in dqn.parameters()}
-    assert not dqn_params & {id(p) for p in loss.parameters()}
-    assert not any(key.startswith("dqn") for key in loss.state_dict())
-    optimizer = torch.optim.SGD(loss.parameters(), lr=0.1, momentum=0.9)
-    for step in range(20):
-        out = loss(batch(32, seed=step))
-        optimizer.zero_grad()
-        out["loss_attention"].backward()
-        optimizer.step()
-    after = dqn.state_dict()
-    assert all(torch.equal(before[key], after[key]) for key in before)
+    loss = AttentionBranchLoss(branch)
+    assert [id(p) for p in loss.parameters()] == [id(p) for p in branch.parameters()]
+    assert set(loss.state_dict()) == {f"branch.{key}" for key in branch.state_dict()}
 
 
 def test_training_raises_agreement_well_above_chance():
     dqn, branch = make_parts(seed=3)
     teach = torch.optim.Adam(dqn.parameters(), lr=3e-3)
     for step in range(150):  # a teacher that turns toward the sub-goal and goes forward when it is ahead
-        data = batch(64, seed=100 + step)
-        angle = data["subgoal_features"][:, 0]
-        target = torch.where(angle > 0.2, 1, torch.where(angle < -0.2, 2, 0))
+        image, subgoal = states(64, seed=100 + step)
+        target = torch.where(subgoal[:, 0] > 0.2, 1, torch.where(subgoal[:, 0] < -0.2, 2, 0))
         teach.zero_grad()
-        torch.nn.functional.cross_entropy(dqn(data["image"], data["subgoal_features"]), target).backward()
+        torch.nn.functional.cross_entropy(dqn(image, subgoal), target).backward()
         teach.step()
-    loss = AttentionBranchLoss(branch, dqn)
-    train, val = batch(1024, seed=10), batch(256, seed=11)
-    with torch.no_grad():
-        val_label = dqn(val["image"], val["subgoal_features"]).argmax(-1)
+    loss = AttentionBranchLoss(branch)
+    train, val = batch(dqn, 1024, seed=10), batch(dqn, 256, seed=11)
+    val_label = val["action_value"].argmax(-1)
     chance = torch.bincount(val_label, minlength=3).max().item() / len(val_label)
     assert chance < 0.8  # the teacher's decisions are not trivial
     optimizer = torch.optim.SGD(loss.parameters(), lr=0.1, momentum=0.9)
