@@ -30,8 +30,8 @@ from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.envs import make_env
+from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
-from abn_torchrl.envs.home_nav import ACTION_NAMES
 from abn_torchrl.explain.figures import save_per_action_average, save_rollout_gif, save_subgoal_sweep
 from abn_torchrl.modules import MAP_VARIANTS, AttentionBranch, NavQNetwork, make_explained_policy, make_q_actor
 from abn_torchrl.objectives import AttentionBranchLoss

@@ -26,7 +26,7 @@ from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.distill import validate as validate_distill
-from abn_torchrl.envs.home_nav import ACTION_NAMES
+from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.metrics import MODES, auc, causal_curve
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
 from abn_torchrl.explain.saliency import METHODS, make_saliency

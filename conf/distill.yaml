@@ -6,7 +6,9 @@ defaults:
   - preset: null             # preset=quick | paper
 
 dqn_checkpoint: ???          # a dqn checkpoint (or its run folder), e.g. checkpoints/dqn_semantic.pt
-seed: 3000000                # dataset episodes use seeds seed, seed+1, ...: disjoint from DQN training and evaluation
+seed: 3000000                # seeds the single env whose episode stream gives the dataset (not seed + i per episode),
+                             # the random actions, the train/validation split, and the branch's init and batch order;
+                             # layout i's map GIF runs episode seed + 10000 + i. Apart from DQN training/evaluation seeds
 torch_threads: 1
 
 hydra:

@@ -7,12 +7,12 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
-from abn_torchrl.envs.core import ACTION_NAMES, HomeNavConfig, HomeNavCore, Rewards
+from abn_torchrl.envs.core import HomeNavConfig, HomeNavCore, Rewards
 from abn_torchrl.envs.episodes import Episode
 from abn_torchrl.scene.layout import Layout
 from abn_torchrl.scene.renderer import HomeRenderer
 
-__all__ = ["ACTION_NAMES", "HomeNavConfig", "HomeNavEnv", "Rewards"]
+__all__ = ["HomeNavConfig", "HomeNavEnv", "Rewards"]
 
 
 class HomeNavEnv(EnvBase):

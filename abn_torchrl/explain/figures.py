@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from abn_torchrl.atomic import save_figure, write_atomic  # noqa: E402
-from abn_torchrl.envs.home_nav import ACTION_NAMES  # noqa: E402
+from abn_torchrl.envs.core import ACTION_NAMES  # noqa: E402
 from abn_torchrl.scene.layout import Layout  # noqa: E402
 from abn_torchrl.scene.renderer import SEMANTIC_PALETTE  # noqa: E402
 from abn_torchrl.scene.topdown import draw_layout  # noqa: E402
