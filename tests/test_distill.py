@@ -10,8 +10,10 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError
-from abn_torchrl.distill import collect_dataset, load_branch, validate
+from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, validate, validation_metrics
+from abn_torchrl.modules import NavQNetwork
 from abn_torchrl.train_dqn import load_dqn_network
 
 
@@ -21,9 +23,15 @@ def test_distillation_writes_branch_metrics_and_figures(tiny_dqn_run, tiny_disti
     assert saved["validation"]["states"] > 0 and 0 <= saved["validation"]["agreement"] <= 1
     assert set(saved["validation"]["per_action"]) == {"forward", "turn_left", "turn_right"}
     assert len(saved["history"]) == 2 and result["train_states"] + saved["validation"]["states"] == 300
-    dqn, _ = load_dqn_network(tiny_dqn_run)
-    branch = load_branch(tmp_path / "checkpoints" / "attention_branch.pt", dqn)
-    assert sum(p.numel() for p in branch.parameters()) > 0
+    dqn, train_cfg = load_dqn_network(tiny_dqn_run)
+    checkpoint = tmp_path / "checkpoints" / "attention_branch.pt"
+    branch, cfg = load_branch(checkpoint, dqn), load_checkpoint(checkpoint, "attention_branch")["config"]
+    data = collect_dataset(dqn, OmegaConf.to_container(train_cfg.env, resolve=True), cfg["distill"]["frames"],
+                           cfg["distill"]["epsilon"], cfg["seed"])  # fmt: skip
+    _, val = split_by_episode(data, cfg["distill"]["val_fraction"], cfg["seed"])
+    reloaded = validation_metrics(branch, val)  # the saved branch is the one whose metrics were reported
+    assert reloaded["per_action"] == saved["validation"]["per_action"]
+    assert reloaded["kl_softmax_q_to_branch"] == pytest.approx(saved["validation"]["kl_softmax_q_to_branch"])
     for path in (tmp_path / "maps" / "per_action_average.png", tmp_path / "maps" / "subgoal_sweep.png",
                  tmp_path / "distill_curves.png"):  # fmt: skip
         image = imageio.imread(path)
@@ -59,10 +67,10 @@ def test_bad_distill_configs_fail_fast(compose_config, override, key):
         validate(compose_config("distill", ["dqn_checkpoint=x", override]))
 
 
-def test_branch_checkpoint_of_the_wrong_kind_is_a_clear_error(tiny_dqn_run):
-    from abn_torchrl.checkpoint import CheckpointError
-
+def test_a_branch_checkpoint_of_the_wrong_kind_or_dqn_is_a_clear_error(tiny_dqn_run, tiny_distill_run):
     dqn, _ = load_dqn_network(tiny_dqn_run)
-    with pytest.raises(CheckpointError, match="expected a 'attention_branch' checkpoint"):
+    with pytest.raises(CheckpointError, match="holds 'dqn', expected a 'attention_branch' checkpoint"):
         load_branch(tiny_dqn_run / "checkpoints" / "dqn.pt", dqn)
-    assert torch.is_tensor(next(dqn.parameters()))
+    other = NavQNetwork(3, channels=(8, 16, 24), hidden=32, image_size=16)  # a feature map of other channels
+    with pytest.raises(CheckpointError, match="the saved attention branch does not fit"):
+        load_branch(tiny_distill_run[0] / "checkpoints" / "attention_branch.pt", other)

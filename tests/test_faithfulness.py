@@ -7,10 +7,11 @@ import json
 import imageio.v2 as imageio
 import numpy as np
 import pytest
+import torch
 
 from abn_torchrl.config import ConfigError
 from abn_torchrl.explain.saliency import METHODS
-from abn_torchrl.faithfulness import SCORES, explain, validate
+from abn_torchrl.faithfulness import SCORES, explain, faithfulness_of_run, validate
 
 SMALL = ["explain.states=40", "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
@@ -38,8 +39,10 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
             curve = np.array(saved["mean_curves"][method][mode])
             assert curve.shape == (16 * 16 // 32 + 1, 4)
         assert saved["seconds_per_map"][method] >= 0
-    deletion_start = np.array(saved["mean_curves"]["attention"]["deletion"])[0]
-    assert deletion_start[0] == 1.0 and deletion_start[2] == 1.0  # unperturbed: both keep their own decision
+    deletion, insertion = (np.array(saved["mean_curves"]["attention"][mode]) for mode in ("deletion", "insertion"))
+    assert deletion[0][0] == 1.0 and deletion[0][2] == 1.0  # unperturbed: both keep their own decision
+    np.testing.assert_array_equal(deletion[0], insertion[-1])  # deletion starts, insertion ends at the images
+    assert not np.array_equal(insertion[0], insertion[-1])  # and insertion starts elsewhere: at the blurred images
     assert saved["runs"]["a"]["states"] == 40 and set(saved["sanity"]) == {"a", "b"}
     assert 1 <= saved["runs"]["a"]["episodes"] <= 40
     for test in saved["sanity"]["a"]["tests"].values():
@@ -57,6 +60,43 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
     for png in ("deletion.png", "insertion.png", "a/examples.png", "a/sanity.png"):
         image = imageio.imread(tmp_path / png)
         assert image.shape[0] > 100 and np.std(image) > 0
+
+
+class RegionDQN(torch.nn.Module):
+    """A toy DQN whose Q-values read only one 4 x 4 image patch: forward wins while the patch is bright."""
+
+    def features(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
+        return torch.nn.functional.avg_pool2d(image, 4)  # the patch is feature cell (1, 2)
+
+    def q_values(self, features: torch.Tensor) -> torch.Tensor:
+        patch = features[:, :, 1, 2].mean(1)
+        return torch.stack([8 * patch, torch.full_like(patch, 4.0), torch.zeros_like(patch)], -1)
+
+    def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
+        return self.q_values(self.features(image, subgoal))
+
+
+class PatchBranch(torch.nn.Module):
+    """A toy attention branch whose every action map marks the patch the DQN reads."""
+
+    def forward(self, features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        maps = torch.zeros(len(features), 3, 4, 4)
+        maps[:, :, 1, 2] = 1.0
+        return maps.mean((-2, -1)), maps
+
+
+def test_deleting_the_attended_pixels_drops_the_dqns_score_and_inserting_them_raises_it(compose_config):
+    cfg = compose_config("explain", ["explain.methods=[attention,random]", "explain.step=8"])
+    images = 0.5 * torch.rand(12, 3, 16, 16, generator=torch.Generator().manual_seed(0))  # dim but for the patch
+    images[:, :, 4:8, 8:12] = 1.0
+    results = faithfulness_of_run(RegionDQN(), PatchBranch(), images, torch.zeros(12, 2), cfg)
+    dqn_probability = SCORES.index("dqn_probability")
+    auc = {(m, mode): results[m][mode]["auc"][:, dqn_probability].mean() for m in ("attention", "random")
+           for mode in ("deletion", "insertion")}  # fmt: skip
+    assert auc["attention", "deletion"] < auc["random", "deletion"] - 0.2
+    assert auc["attention", "insertion"] > auc["random", "insertion"] + 0.15
+    curve = results["attention"]["insertion"]["mean_curve"][:, dqn_probability]
+    assert curve[0] < 0.5 < curve[-1]  # insertion rises from the blurred images
 
 
 BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", "explain.methods"),
