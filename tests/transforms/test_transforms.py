@@ -275,6 +275,20 @@ def test_make_env_builds_a_checked_env_for_each_input(input_type):
     check_env_specs(env, seed=0)
 
 
+@pytest.mark.parametrize(("input_type", "extras"), [("semantic", ["rgb", "semantic"]), ("blind", ["depth"])])
+def test_make_env_renders_the_extra_sensors_beside_the_input(input_type, extras):
+    extra = extras[0]
+    env = make_env(env_config(input=input_type, extra_sensors=extras), seed=0)
+    assert env.base_env.config.sensors == ((extra,) if input_type == "blind" else (input_type, extra))
+    shape = {"rgb": (IMAGE_SIZE, IMAGE_SIZE, 3), "depth": (1, IMAGE_SIZE, IMAGE_SIZE)}[extra]
+    assert env.observation_spec[extra].shape == shape
+    rollout = env.rollout(3, break_when_any_done=False)
+    assert rollout[extra].shape == rollout["next", extra].shape == (3, *shape)
+    assert rollout["next", extra].float().std() > 0  # rendered, not a placeholder
+    assert rollout["image"].shape == (3, CHANNELS[input_type], IMAGE_SIZE, IMAGE_SIZE)  # the input is unchanged
+    check_env_specs(env, seed=0)
+
+
 def test_make_env_passes_the_semantic_encoding_on():
     td = make_env(env_config(input="semantic", semantic_encoding="color"), seed=0).reset()
     expected = CLASS_COLORS[td["semantic"].long()].permute(2, 0, 1)
