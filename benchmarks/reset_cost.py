@@ -1,5 +1,7 @@
 """Reset cost, side by side in one run: a hand-made home without and with clutter, and the training
-homes (the procedural pool plus the seen homes) with clutter, against the cost of rendered steps.
+homes (the procedural pool plus the seen homes) with clutter, with the Euclidean and the geodesic
+progress reward, against the cost of rendered steps; and the geodesic field of one sub-goal (one
+Dijkstra, paid on the first forward step towards each sub-goal).
 
     python benchmarks/reset_cost.py [--resets 60] [--repeats 3]
 
@@ -18,6 +20,7 @@ import time
 import numpy as np
 
 from abn_torchrl.envs.core import HomeNavConfig, HomeNavCore
+from abn_torchrl.envs.geodesic import GeodesicDistance
 
 CLUTTER = {"min_count": 1, "max_count": 3, "blocking": 1, "lateral_m": 0.3}
 SEEN = ("living_room", "living_dining", "bedroom_corridor")
@@ -25,6 +28,11 @@ SETUPS = {
     "living_room, no clutter": {"layout": ("living_room",)},
     "living_room, clutter": {"layout": ("living_room",), "clutter": CLUTTER},
     "procedural pool + seen homes, clutter": {"layout": ("procedural", *SEEN), "clutter": CLUTTER},
+    "procedural pool + seen homes, clutter, geodesic progress": {
+        "layout": ("procedural", *SEEN),
+        "clutter": CLUTTER,
+        "rewards": {"progress": "geodesic"},
+    },
 }
 
 
@@ -45,6 +53,18 @@ def step_ms(core: HomeNavCore, steps: int, rng: np.random.Generator) -> float:
     return 1000 * (time.perf_counter() - start) / steps
 
 
+def field_ms(core: HomeNavCore, resets: int) -> float:
+    times = []
+    for _ in range(resets):
+        core.reset()
+        episode, radius = core.episode, core.config.robot_radius
+        geodesic = GeodesicDistance(episode.world.footprints, episode.world.layout.bounds, radius)
+        start = time.perf_counter()
+        geodesic.field(episode.subgoals[0], core.config.subgoal_radius)
+        times.append(time.perf_counter() - start)
+    return 1000 * statistics.median(times)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--resets", type=int, default=60)
@@ -58,9 +78,10 @@ def main() -> None:
         rows[name] = [reset_ms(core, args.resets) for _ in range(args.repeats)]
         if "step" not in rows:
             rows["step"] = [step_ms(core, 500, np.random.default_rng(0)) for _ in range(args.repeats)]
+    rows["geodesic field of one sub-goal (Dijkstra)"] = [field_ms(core, args.resets) for _ in range(args.repeats)]
     step = statistics.median(rows.pop("step"))
     print(f"machine: {platform.node()} ({platform.machine()}), 64x64 semantic camera; a rendered step: {step:.2f} ms")
-    print("| reset | ms (median) | in rendered steps |")
+    print("| reset (or field) | ms (median) | in rendered steps |")
     print("|---|---:|---:|")
     for name, values in rows.items():
         median = statistics.median(values)

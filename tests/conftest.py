@@ -22,7 +22,8 @@ def compose_config():
 TINY_DQN = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=20", "env.planner_min_iterations=200",
     "model.channels=[8,16,16]", "model.hidden=32", "train.frames=64", "train.num_workers=1",
-    "train.frames_per_batch=32", "train.batch_size=16", "train.learning_starts=32", "train.eval_episodes=1",
+    "train.collector=multisync", "train.frames_per_batch=32", "train.batch_size=16", "train.learning_starts=32",
+    "train.eval_episodes=1",
 ]  # fmt: skip
 
 

@@ -24,6 +24,7 @@ TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=20", "env.planner_min_iterations=200",
     "model.channels=[8,16,16]", "model.hidden=32", "train.frames_per_batch=32", "train.batch_size=16",
     "train.learning_starts=32", "train.eval_episodes=1", "train.eval_every_frames=100000",
+    "train.collector=multisync",  # in-process with one worker
 ]  # fmt: skip
 
 

@@ -18,8 +18,8 @@ from abn_torchrl.sweep_summary import main as summarize_sweep
 
 TINY = [
     "env.layout=[empty_room]", "env.image_size=16", "env.max_steps=20", "model.channels=[8,8,8]", "model.hidden=16",
-    "train.frames=64", "train.num_workers=1", "train.frames_per_batch=32", "train.batch_size=16",
-    "train.learning_starts=32", "train.eval_episodes=1",
+    "train.frames=64", "train.num_workers=1", "train.collector=multisync", "train.frames_per_batch=32",
+    "train.batch_size=16", "train.learning_starts=32", "train.eval_episodes=1",
 ]  # fmt: skip
 SEARCHED = {"train.lr", "train.target_update_interval", "train.eps_frames", "train.eps_end"}
 

@@ -17,6 +17,7 @@ TINY = [
     "model.channels=[8,16,16]", "model.hidden=32", "train.frames_per_batch=32", "train.batch_size=16",
     "train.learning_starts=64", "train.eval_episodes=2", "train.eval_every_frames=100000",
     "train.checkpoint_every_frames=100000",
+    "train.collector=multisync",  # in-process with one worker
 ]  # fmt: skip
 
 

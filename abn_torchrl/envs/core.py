@@ -11,6 +11,7 @@ import numpy as np
 
 from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer
 from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
+from abn_torchrl.envs.geodesic import GeodesicDistance
 from abn_torchrl.envs.progress import PathProgress
 from abn_torchrl.planning import PlannerConfig
 from abn_torchrl.scene.appearance import get_appearance
@@ -20,22 +21,28 @@ from abn_torchrl.scene.renderer import SENSORS, CameraConfig, HomeRenderer
 
 FORWARD, TURN_LEFT, TURN_RIGHT = 0, 1, 2
 ACTION_NAMES = ("forward", "turn_left", "turn_right")
+PROGRESS_MEASURES = ("euclidean", "geodesic")
 
 
 @dataclass(frozen=True)
 class Rewards:
     """Reward terms. ``r_dist = dist_scale * (d_before - d_after)`` on forward steps, where d is the
-    Euclidean distance to the current sub-goal; ``step`` is added on every step."""
+    distance to the current sub-goal: Euclidean (``progress="euclidean"``, the paper's), or the
+    shortest way round the obstacles of the true map, clutter included (``"geodesic"``, which the
+    agent never sees: it only shapes the reward); ``step`` is added on every step."""
 
     goal: float = 30.0
     crash: float = -5.0
     dist_scale: float = 4.0
     step: float = 0.0
+    progress: str = "euclidean"
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
-            if not _is_number(getattr(self, f.name)):
+            if f.name != "progress" and not _is_number(getattr(self, f.name)):
                 raise ValueError(f"rewards.{f.name} must be a number, got {getattr(self, f.name)!r}")
+        if self.progress not in PROGRESS_MEASURES:
+            raise ValueError(f"rewards.progress must be one of {list(PROGRESS_MEASURES)}, got {self.progress!r}")
 
 
 @dataclass(frozen=True)
@@ -197,6 +204,8 @@ class HomeNavCore:
         self._world = self._worlds[id(self.layouts[0])]
         self._pose = np.zeros(3)
         self.progress: PathProgress | None = None
+        self._geodesic: GeodesicDistance | None = None
+        self._geodesic_fields: dict[int, np.ndarray] = {}
         self.collided_with_clutter = False
         self._steps = 0
         self.seed(seed)
@@ -250,6 +259,9 @@ class HomeNavCore:
             self.episode.path, self.episode.subgoals, cfg.subgoal_radius, cfg.subgoal_track_radius,
             window_m=2 * cfg.subgoal_spacing, reach=self.episode.subgoal_reach,
         )  # fmt: skip
+        self._geodesic, self._geodesic_fields = None, {}
+        if cfg.rewards.progress == "geodesic":
+            self._geodesic = GeodesicDistance(self._world.footprints, self._world.layout.bounds, cfg.robot_radius)
         self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)
@@ -274,7 +286,8 @@ class HomeNavCore:
                 reward += cfg.rewards.crash
             else:
                 self._pose[:2] = target
-                reward += cfg.rewards.dist_scale * (before - self._subgoal_distance())
+                progress = before - self._subgoal_distance()
+                reward += cfg.rewards.dist_scale * progress if math.isfinite(progress) else 0.0
         else:
             turn = math.radians(cfg.turn_deg) * (1 if action == TURN_LEFT else -1)
             self._pose[2] = _wrap_angle(self._pose[2] + turn)
@@ -296,7 +309,13 @@ class HomeNavCore:
         return self.progress.index
 
     def _subgoal_distance(self) -> float:
-        return math.dist(self._pose[:2], self.progress.subgoal)
+        """The distance that ``rewards.progress`` measures to the current sub-goal."""
+        if self._geodesic is None:
+            return math.dist(self._pose[:2], self.progress.subgoal)
+        index = self.progress.index
+        if index not in self._geodesic_fields:  # one Dijkstra per sub-goal, when it becomes current
+            self._geodesic_fields[index] = self._geodesic.field(self.progress.subgoal, self.progress.radii[index])
+        return self._geodesic.at(self._geodesic_fields[index], self._pose[:2])
 
     def subgoal(self) -> tuple[float, float]:
         """The current sub-goal as (angle relative to the heading, positive left; distance)."""

@@ -30,6 +30,7 @@ rewards:
   crash: -5.0                # r_crash: a forward step into an obstacle (episode ends)
   dist_scale: 4.0            # r_dist = dist_scale * (d_before - d_after) on forward steps
   step: 0.0                  # added on every step
+  progress: euclidean        # the d of r_dist: euclidean (the paper's) | geodesic (round the true map's obstacles, clutter included)
 jitter_m: 0.0                # per-episode furniture jitter (uniform +-), 0 = fixed layout
 jitter_deg: 0.0
 swap_prob: 0.0               # per-episode swap of same-kind furniture

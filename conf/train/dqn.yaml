@@ -2,7 +2,7 @@
 frames: 300000
 max_minutes: null            # stop (evaluate, checkpoint) once training has run this long, whatever train.frames says
 num_workers: 2               # collector workers (one SAPIEN scene each); 1 with multisync = in-process Collector
-collector: multisync         # multisync | multiasync (processes on this machine; async: workers collect while the learner updates) | ray (torchrl's RayCollector, docs/scale.md)
+collector: multiasync        # multiasync (workers collect while the learner updates) | multisync (processes on this machine) | ray (torchrl's RayCollector, docs/scale.md)
 ray:                         # used by collector=ray: one Ray actor per worker
   address: null              # null: start Ray in this process; "auto" or "ray://<head>:10001": join that cluster
   num_cpus: null             # CPUs of a Ray started here (null: all of this machine's)

@@ -1,0 +1,78 @@
+"""Geodesic distances on the true map (clutter included), for a progress reward that pays for the
+detour round an obstacle instead of charging for it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from abn_torchrl.scene.geometry import Footprints
+
+_NEIGHBOURS = ((0, 1), (1, 0), (1, 1), (1, -1))  # each undirected 8-neighbour edge once
+
+
+class GeodesicDistance:
+    """Shortest-path lengths for the robot's centre through the cells of a grid where it fits.
+
+    The grid's cell centres are ``resolution`` apart over ``bounds``; a cell is free where the
+    obstacles' clearance is at least ``robot_radius``; neighbours (8-connected) are joined by their
+    centre distance. :meth:`field` gives every cell's distance to a target disc, :meth:`at` reads
+    one at a point.
+
+    Args:
+        footprints: the obstacles (walls, furniture and clutter).
+        bounds: (xmin, xmax, ymin, ymax).
+        robot_radius: the clearance the robot's centre needs.
+        resolution: cell size in metres.
+    """
+
+    def __init__(
+        self, footprints: Footprints, bounds: tuple[float, float, float, float], robot_radius: float,
+        resolution: float = 0.05,
+    ) -> None:  # fmt: skip
+        xmin, xmax, ymin, ymax = bounds
+        self.origin, self.resolution = np.array([xmin, ymin]), resolution
+        self.xs = np.arange(xmin + resolution / 2, xmax, resolution)
+        self.ys = np.arange(ymin + resolution / 2, ymax, resolution)
+        grid = np.stack(np.meshgrid(self.xs, self.ys, indexing="xy"), axis=-1)
+        self.free = (footprints.clearance(grid.reshape(-1, 2)) >= robot_radius).reshape(grid.shape[:2])
+        self.node = np.full(self.free.shape, -1)
+        self.node[self.free] = np.arange(int(self.free.sum()))
+        self.centres = grid[self.free]
+        self.graph = self._graph()
+
+    def _graph(self) -> coo_matrix:
+        rows, cols, weights = [], [], []
+        height, width = self.free.shape
+        for dr, dc in _NEIGHBOURS:
+            a = self.node[max(0, -dr) : height - max(0, dr), max(0, -dc) : width - max(0, dc)]
+            b = self.node[max(0, dr) : height + min(0, dr) or None, max(0, dc) : width + min(0, dc) or None]
+            joined = (a >= 0) & (b >= 0)
+            rows.append(a[joined])
+            cols.append(b[joined])
+            weights.append(np.full(int(joined.sum()), self.resolution * math.hypot(dr, dc)))
+        n = len(self.centres)
+        return coo_matrix((np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+
+    def field(self, centre, radius: float) -> np.ndarray:
+        """Per free cell, the geodesic distance to the disc (``centre``, ``radius``); a disc that holds
+        no free cell is entered at its nearest free cell. Unreachable cells are inf."""
+        offsets = np.linalg.norm(self.centres - np.asarray(centre, dtype=np.float64), axis=1)
+        inside = np.flatnonzero(offsets <= radius)
+        if len(inside):
+            return dijkstra(self.graph, directed=False, indices=inside, min_only=True)
+        nearest = int(np.argmin(offsets))
+        return dijkstra(self.graph, directed=False, indices=nearest) + offsets[nearest] - radius
+
+    def at(self, field: np.ndarray, point) -> float:
+        """``field`` at ``point``: the best free cell of the 3 x 3 cells around it plus the way there."""
+        point = np.asarray(point, dtype=np.float64)
+        row, col = ((point - self.origin) / self.resolution).astype(int)[::-1]
+        window = self.node[max(0, row - 1) : row + 2, max(0, col - 1) : col + 2].ravel()
+        window = window[window >= 0]
+        if not len(window):
+            return math.inf
+        return float((field[window] + np.linalg.norm(self.centres[window] - point, axis=1)).min())

@@ -1,0 +1,74 @@
+"""Geodesic distances on the true map and the progress reward built on them."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from abn_torchrl.envs import HomeNavEnv
+from abn_torchrl.envs.core import FORWARD, Rewards
+from abn_torchrl.envs.geodesic import GeodesicDistance
+from abn_torchrl.scene.geometry import Footprints
+
+RADIUS = 0.2
+# a wall at x = 2.5 from y = 0.5 to 3.5 in a 5 x 5 m square: the way from (1, 2) to (4, 2) goes round its end
+WALL = Footprints(rects=np.array([[2.5, 2.0, 0.1, 1.5, 0.0]]), circles=np.zeros((0, 3)))
+
+
+def test_open_floor_distance_is_euclidean_within_the_grid_error():
+    geodesic = GeodesicDistance(Footprints(np.zeros((0, 5)), np.zeros((0, 3))), (0, 5, 0, 5), RADIUS)
+    field = geodesic.field((4.0, 2.0), 0.2)
+    for point in [(1.0, 2.0), (1.0, 4.0), (3.0, 3.0)]:
+        euclidean = math.dist(point, (4.0, 2.0)) - 0.2
+        assert euclidean <= geodesic.at(field, point) <= 1.09 * euclidean + 0.08  # 8-neighbour steps
+    assert geodesic.at(field, (4.05, 2.0)) < 0.05
+
+
+def test_the_way_round_a_wall_is_longer_than_the_straight_line():
+    geodesic = GeodesicDistance(WALL, (0, 5, 0, 5), RADIUS)
+    field = geodesic.field((4.0, 2.0), 0.2)
+    # round the wall's end at (2.5, 3.5 + 0.1 + robot radius): two straight legs at least
+    corner = (2.5, 3.5 + RADIUS)
+    shortest = math.dist((1.0, 2.0), corner) + math.dist(corner, (4.0, 2.0)) - 0.2
+    assert shortest <= geodesic.at(field, (1.0, 2.0)) <= 1.1 * shortest
+
+
+def test_a_closed_off_target_is_unreachable_and_a_target_inside_an_obstacle_is_entered_at_its_edge():
+    box = Footprints(rects=np.array([[4.0, 2.0, 0.3, 0.3, 0.0]]), circles=np.zeros((0, 3)))
+    geodesic = GeodesicDistance(box, (0, 5, 0, 5), RADIUS)
+    field = geodesic.field((4.0, 2.0), 0.1)  # the disc lies inside the box
+    assert math.isfinite(geodesic.at(field, (1.0, 2.0)))
+    walled = Footprints(rects=np.array([[2.5, 2.5, 0.1, 2.5, 0.0]]), circles=np.zeros((0, 3)))  # splits the room
+    assert geodesic_at(walled, (4.0, 2.0), (1.0, 2.0)) == math.inf
+
+
+def geodesic_at(footprints, target, point) -> float:
+    geodesic = GeodesicDistance(footprints, (0, 5, 0, 5), RADIUS)
+    return geodesic.at(geodesic.field(target, 0.2), point)
+
+
+def test_geodesic_progress_matches_euclidean_progress_on_open_floor():
+    """In an empty room the two measures pay nearly the same for each forward step."""
+    rewards = {}
+    for progress in ("euclidean", "geodesic"):
+        env = HomeNavEnv("empty_room", sensors=(), seed=3, rewards={"progress": progress}, image_size=16)
+        env.set_seed(3)
+        td = env.reset()
+        steps = []
+        for _ in range(6):
+            td["action"] = torch.tensor(FORWARD)
+            td = env.step(td)["next"]
+            if td["done"].item():
+                break
+            steps.append(td["reward"].item())
+        rewards[progress] = steps
+    assert len(rewards["euclidean"]) == len(rewards["geodesic"]) > 0
+    assert rewards["geodesic"] == pytest.approx(rewards["euclidean"], abs=0.4)  # 4 x (0.08 x 0.25 m + cell)
+
+
+def test_an_unknown_progress_measure_names_the_key():
+    with pytest.raises(ValueError, match="rewards.progress"):
+        Rewards(progress="manhattan")
