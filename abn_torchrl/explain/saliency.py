@@ -16,6 +16,7 @@ from collections.abc import Callable
 import torch
 import torch.nn.functional as F
 from captum.attr import IntegratedGradients, LayerAttribution, LayerGradCam, NoiseTunnel, Saliency
+from scipy.ndimage import gaussian_filter
 
 from abn_torchrl.explain.visual_backprop import VisualBackProp
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
@@ -26,32 +27,19 @@ METHODS = ("attention", "attention_action", "visual_backprop", "grad_cam", "smoo
 NEEDS_BRANCH = ("attention", "attention_action")
 
 
-def _kernel(sigma: float, radius: int, like: torch.Tensor) -> torch.Tensor:
-    x = torch.arange(-radius, radius + 1, dtype=like.dtype, device=like.device)
-    kernel = torch.exp(-0.5 * (x / sigma) ** 2)
-    return kernel / kernel.sum()
-
-
 def gaussian_blur(images: torch.Tensor, sigma: float) -> torch.Tensor:
-    """Separable Gaussian blur of (N, C, H, W) images with reflect padding (``sigma`` in pixels).
+    """Gaussian blur of (N, C, H, W) images over H and W (``sigma`` in pixels), by
+    ``scipy.ndimage.gaussian_filter`` with mirror padding (torch's ``reflect``).
 
-    The kernel reaches ``ceil(3 * sigma)`` pixels each side; on an image too small for that
-    (reflect padding needs fewer pixels of padding than the side has), it is cut to ``side - 1``
-    pixels and renormalised."""
+    The kernel reaches ``ceil(3 * sigma)`` pixels each side; on an image too small for that (the
+    padding must be shorter than the side), it is cut to ``side - 1`` pixels and renormalised."""
     if sigma <= 0:
         return images
     if images.dim() != 4:
         raise ValueError(f"images must be (N, C, H, W), got shape {tuple(images.shape)}")
-    c, h, w = images.shape[1:]
-    radius_h, radius_w = (min(max(1, math.ceil(3 * sigma)), side - 1) for side in (h, w))
-    out = images
-    if radius_w > 0:
-        out = F.pad(out, (radius_w, radius_w, 0, 0), mode="reflect")
-        out = F.conv2d(out, _kernel(sigma, radius_w, images).view(1, 1, 1, -1).expand(c, 1, 1, -1), groups=c)
-    if radius_h > 0:
-        out = F.pad(out, (0, 0, radius_h, radius_h), mode="reflect")
-        out = F.conv2d(out, _kernel(sigma, radius_h, images).view(1, 1, -1, 1).expand(c, 1, -1, 1), groups=c)
-    return out
+    radius = [min(max(1, math.ceil(3 * sigma)), side - 1) for side in images.shape[-2:]]
+    blurred = gaussian_filter(images.detach().cpu().numpy(), sigma, mode="mirror", radius=radius, axes=(-2, -1))
+    return torch.from_numpy(blurred).to(images.device)
 
 
 def greedy_action(dqn: NavQNetwork, images: torch.Tensor, subgoals: torch.Tensor) -> torch.Tensor:

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.ndimage import gaussian_filter
 
 TextureFn = Callable[[np.random.Generator], np.ndarray]
 TEXTURE_PIXELS = 128
@@ -279,23 +280,14 @@ def get_appearance(name: str) -> Appearance:
     return APPEARANCES[name]
 
 
-def _gaussian_blur(image: np.ndarray, sigma: float) -> np.ndarray:
-    radius = max(1, int(3 * sigma))
-    kernel = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
-    kernel /= kernel.sum()
-    padded = np.pad(image, ((radius, radius), (radius, radius), (0, 0)), mode="edge")
-    rows = sum(w * padded[i : i + image.shape[0], radius : radius + image.shape[1]] for i, w in enumerate(kernel))
-    padded = np.pad(rows, ((0, 0), (radius, radius), (0, 0)), mode="edge")
-    return sum(w * padded[:, i : i + image.shape[1]] for i, w in enumerate(kernel))
-
-
 def apply_camera_noise(rgb: np.ndarray, noise: CameraNoise, rng: np.random.Generator) -> np.ndarray:
     """Apply the camera model to a float RGB image (H, W, 3) in [0, 1]; returns float in [0, 1]."""
     if noise.is_identity:
         return rgb
     out = rgb * noise.exposure * np.asarray(noise.gain)
-    if noise.blur_sigma_px > 0:
-        out = _gaussian_blur(out, noise.blur_sigma_px)
+    if noise.blur_sigma_px > 0:  # reaching int(3 sigma) pixels, at least 1; the border pixel repeated
+        radius = max(1, int(3 * noise.blur_sigma_px))
+        out = gaussian_filter(out, noise.blur_sigma_px, mode="nearest", radius=radius, axes=(0, 1))
     if noise.vignette > 0:
         h, w = out.shape[:2]
         yy, xx = np.meshgrid(np.linspace(-1, 1, h), np.linspace(-1, 1, w), indexing="ij")

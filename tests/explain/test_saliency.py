@@ -114,6 +114,20 @@ def test_blur_keeps_constant_images_and_smooths_edges():
     assert torch.equal(gaussian_blur(pixel, 5.0), pixel)
 
 
+def test_blur_kernel_reaches_ceil_3_sigma_and_mirrors_at_the_border():
+    """Sigma 1.5 reaches 5 pixels; the border is mirrored without repeating the edge pixel (torch's
+    ``reflect``), so an impulse on the edge spreads as the half kernel."""
+    x = torch.arange(-5, 6, dtype=torch.float32)
+    kernel = torch.exp(-0.5 * (x / 1.5) ** 2)
+    kernel /= kernel.sum()
+    impulses = torch.zeros(2, 1, 21, 21)
+    impulses[0, 0, 10, 10] = impulses[1, 0, 10, 0] = 1
+    centre, edge = gaussian_blur(impulses, 1.5)[:, 0]
+    torch.testing.assert_close(centre[5:16, 5:16], torch.outer(kernel, kernel))
+    assert centre.sum(0).count_nonzero() == centre.sum(1).count_nonzero() == 11  # nothing beyond 5 pixels
+    torch.testing.assert_close(edge[10, :6], kernel[5] * kernel[5:])
+
+
 def test_unknown_methods_and_missing_branch_are_clear_errors(model):
     dqn = model[0]
     with pytest.raises(ValueError, match="must be one of"):
