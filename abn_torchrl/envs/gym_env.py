@@ -13,6 +13,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from abn_torchrl.envs.core import HomeNavConfig, HomeNavCore
+from abn_torchrl.envs.specs import observation_fields
 from abn_torchrl.scene.topdown import draw_layout
 
 
@@ -20,9 +21,9 @@ class HomeNavGymEnv(gym.Env):
     """A Gymnasium adapter over :class:`~abn_torchrl.envs.core.HomeNavCore`, with the options,
     observations and episodes of :class:`~abn_torchrl.envs.HomeNavEnv`.
 
-    Actions: ``Discrete(3)`` (0 forward, 1 turn left, 2 turn right). Observations: a ``Dict`` with
-    the keys, shapes and dtypes of ``HomeNavEnv``'s observation spec; the vectors are bounded by
-    the rooms (pose inside the largest room, distances at most its diagonal). ``reset(seed=s)``
+    Actions: ``Discrete(3)`` (0 forward, 1 turn left, 2 turn right). Observations: a ``Dict`` of
+    ``Box`` spaces built from :func:`~abn_torchrl.envs.specs.observation_fields`, the table
+    ``HomeNavEnv``'s observation spec is built from (the vectors are bounded by the rooms). ``reset(seed=s)``
     restarts the episode stream as ``HomeNavEnv.set_seed(s)`` does, so both give the same episodes.
     ``render_mode="rgb_array"``: :meth:`render` returns a top-down map of the room with the path,
     the sub-goals (current one circled), the goal, the trajectory so far and the robot.
@@ -69,26 +70,9 @@ class HomeNavGymEnv(gym.Env):
         self._trajectory: list[tuple[float, float, float]] = []
 
     def _observation_space(self) -> spaces.Dict:
-        cfg, size = self.config, self.config.image_size
-        images = {
-            "rgb": spaces.Box(0, 255, (size, size, 3), np.uint8),
-            "depth": spaces.Box(0.0, cfg.camera.far, (1, size, size), np.float32),
-            "semantic": spaces.Box(0, 2, (size, size), np.uint8),
-        }
-        size_x = max(layout.size[0] for layout in self.core.layouts)
-        size_y = max(layout.size[1] for layout in self.core.layouts)
-        diagonal = math.hypot(size_x, size_y)
-        flag = spaces.Box(0, 1, (1,), bool)
-        return spaces.Dict(
-            {
-                **{name: images[name] for name in cfg.sensors},
-                "subgoal": spaces.Box(_f32(-math.pi, 0), _f32(math.pi, diagonal), dtype=np.float32),
-                "pose": spaces.Box(_f32(0, 0, -math.pi), _f32(size_x, size_y, math.pi), dtype=np.float32),
-                "collision": flag,
-                "success": flag,
-                "goal_distance": spaces.Box(_f32(0), _f32(diagonal), dtype=np.float32),
-            }
-        )
+        fields = observation_fields(self.config, self.core.layouts)
+        return spaces.Dict({key: spaces.Box(np.full(f.shape, f.low, f.dtype), np.full(f.shape, f.high, f.dtype),
+                                            dtype=f.dtype) for key, f in fields.items()})  # fmt: skip
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -141,7 +125,3 @@ class HomeNavGymEnv(gym.Env):
         fig.tight_layout()
         canvas.draw()
         return np.asarray(canvas.buffer_rgba())[..., :3].copy()
-
-
-def _f32(*values: float) -> np.ndarray:
-    return np.array(values, dtype=np.float32)

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import numpy as np
 import torch
 from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.data.utils import numpy_to_torch_dtype_dict
 from torchrl.envs import EnvBase
 
 from abn_torchrl.envs.core import HomeNavConfig, HomeNavCore, Rewards
 from abn_torchrl.envs.episodes import Episode
+from abn_torchrl.envs.specs import Field, observation_fields
 from abn_torchrl.scene.layout import Layout
 from abn_torchrl.scene.renderer import HomeRenderer
 
@@ -28,7 +31,8 @@ class HomeNavEnv(EnvBase):
     Observations (only the requested sensors are rendered): ``rgb`` uint8 (H, W, 3), ``depth``
     float32 (1, H, W) in metres, ``semantic`` uint8 (H, W) (0 floor, 1 wall, 2 furniture),
     ``subgoal`` (angle rad, positive left; distance m), ``pose`` (x, y, yaw), ``collision``,
-    ``success`` and ``goal_distance``.
+    ``success`` and ``goal_distance``; their specs are built from
+    :func:`~abn_torchrl.envs.specs.observation_fields`, as ``HomeNavGymEnv``'s spaces are.
 
     Args:
         layout: a layout name, a YAML path, or a list of them (one is drawn per episode).
@@ -70,23 +74,11 @@ class HomeNavEnv(EnvBase):
         self._make_specs()
 
     def _make_specs(self) -> None:
-        cfg, size = self.config, self.config.image_size
-        images = {
-            "rgb": Bounded(0, 255, shape=(size, size, 3), dtype=torch.uint8),
-            "depth": Bounded(0.0, cfg.camera.far, shape=(1, size, size), dtype=torch.float32),
-            "semantic": Bounded(0, 2, shape=(size, size), dtype=torch.uint8),
-        }
-        flag = Categorical(2, shape=(1,), dtype=torch.bool)
-        self.observation_spec = Composite(
-            **{name: images[name] for name in cfg.sensors},
-            subgoal=Unbounded(shape=(2,), dtype=torch.float32),
-            pose=Unbounded(shape=(3,), dtype=torch.float32),
-            collision=flag.clone(),
-            success=flag.clone(),
-            goal_distance=Unbounded(shape=(1,), dtype=torch.float32),
-        )
+        fields = observation_fields(self.config, self.core.layouts)
+        self.observation_spec = Composite({key: _spec(field) for key, field in fields.items()})
         self.action_spec = Categorical(3)
         self.reward_spec = Unbounded(shape=(1,), dtype=torch.float32)
+        flag = Categorical(2, shape=(1,), dtype=torch.bool)
         self.full_done_spec = Composite(done=flag.clone(), terminated=flag.clone(), truncated=flag.clone())
 
     def _set_seed(self, seed: int | None) -> None:
@@ -132,6 +124,15 @@ class HomeNavEnv(EnvBase):
         if action.is_floating_point() or action.dtype == torch.bool:
             raise ValueError(f"action must be an integer tensor, got dtype {action.dtype}")
         return int(action.reshape(()))
+
+
+def _spec(field: Field) -> Bounded | Categorical:
+    """A flag is ``Categorical(2)`` of bool; everything else is ``Bounded`` by the field's bounds."""
+    if field.dtype is np.bool_:
+        return Categorical(2, shape=field.shape, dtype=torch.bool)
+    dtype = numpy_to_torch_dtype_dict[np.dtype(field.dtype)]
+    low, high = (torch.tensor(bound, dtype=dtype) for bound in (field.low, field.high))
+    return Bounded(low, high, shape=field.shape, dtype=dtype)
 
 
 def _tensordict(out: dict) -> TensorDict:

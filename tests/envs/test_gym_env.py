@@ -48,8 +48,11 @@ def test_torchrl_gym_env_has_homenav_specs_and_episodes():
     ours, theirs = env.observation_spec, gym_env.observation_spec
     keys = set(ours.keys())
     assert set(theirs.keys()) == keys
-    for key in keys:
+    for key in keys:  # one table: the same shapes, dtypes and bounds (torchrl reads flags as unbounded bools)
         assert (theirs[key].shape, theirs[key].dtype) == (ours[key].shape, ours[key].dtype), key
+        if key not in ("collision", "success"):
+            assert torch.equal(theirs[key].space.low, ours[key].space.low), key
+            assert torch.equal(theirs[key].space.high, ours[key].space.high), key
     assert gym_env.action_spec == env.action_spec  # Categorical(3), int64
     assert set(gym_env.full_done_spec.keys()) == set(env.full_done_spec.keys())
     assert (gym_env.reward_spec.shape, gym_env.reward_spec.dtype) == (env.reward_spec.shape, env.reward_spec.dtype)

@@ -42,6 +42,8 @@ def test_specs_hold_and_only_requested_sensors_are_rendered(sensors):
         assert td[key].shape == shapes[key]
     assert td["subgoal"].shape == (2,) and td["pose"].shape == (3,)
     assert td["collision"].dtype == torch.bool and td["goal_distance"].shape == (1,)
+    rollout = env.rollout(20, break_when_any_done=False)["next"]  # every value inside the declared bounds
+    assert env.observation_spec.is_in(rollout.select(*env.observation_spec.keys()))
 
 
 def test_same_seed_gives_same_episode_and_observations():
