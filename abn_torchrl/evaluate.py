@@ -4,8 +4,9 @@ N trials from held-out seeded episodes (random start, given goal, unmapped clutt
 success = final distance to the goal < 0.5 m. Each checkpoint runs in its own env config in three
 columns on the same episode seeds: the seen homes and the unseen homes (``conf/homes``) in the sim
 look, and the real proxy (``conf/real_proxy``: the held-out look, layout shifts, noisy sensors, SegNet
-semantics) in the seen homes. Rows without a camera (``baselines``: the scripted sub-goal follower;
-a blind DQN is a checkpoint with ``env.input=blind``) measure what the camera adds, and each
+semantics) in the seen homes. Rows without a camera (``baselines``: the scripted sub-goal follower,
+and the oracle that plans on the true map as an upper bound; a blind DQN is a checkpoint with
+``env.input=blind``) measure what the camera adds, and each
 checkpoint's camera reliance is measured on its seen trials. Writes ``navigation.json``,
 ``navigation.md`` (Table I plus the all-trials statistics and the reliance table),
 ``camera_reliance.png`` and top-down trajectory plots.
@@ -34,7 +35,7 @@ from abn_torchrl.config import (
     require_number,
     require_positive_int,
 )
-from abn_torchrl.envs import SubgoalFollower, make_env
+from abn_torchrl.envs import BASELINES, baseline_policy, make_env
 from abn_torchrl.envs.counterfactual import CameraReliance
 from abn_torchrl.envs.evaluation import base_env, run_trial, success_interval, summarize
 from abn_torchrl.envs.factory import split_env_config
@@ -52,7 +53,6 @@ NETWORK_INPUT_KEYS = ("input", "image_size", "semantic_encoding", "max_depth", "
 RUN_CHECKPOINTS = ("dqn", "best")  # the file names train_dqn writes in a run folder
 COLUMNS = ("seen", "unseen", "real")  # sim look in the seen / unseen homes; the real proxy in the seen homes
 COLUMN_TITLES = {"seen": "Seen", "unseen": "Unseen", "real": "Real"}
-BASELINES = ("follower",)  # rows without a checkpoint
 # the task every row is evaluated on, from this app's env config, whatever the agent trained on
 TASK_KEYS = ("clutter", "subgoal_track_radius")
 
@@ -103,7 +103,7 @@ def evaluate_policy(
     segnet_path: str | None = None,
     reliance: Mapping | None = None,
 ) -> dict:
-    """``trials`` episodes of ``policy`` (None: the scripted sub-goal follower) from episode seeds
+    """``trials`` episodes of ``policy`` (a name of ``BASELINES``: that camera-less row) from episode seeds
     ``seed, seed + 1, ...`` in ``env_cfg`` (a real-proxy config for ``column="real"``); writes
     trajectory plots; returns metrics and trials. Given ``reliance`` (``max_distance_m``,
     ``min_pixels``), also measures the policy's camera reliance (:class:`CameraReliance`)."""
@@ -111,8 +111,8 @@ def evaluate_policy(
     segnet = load_segnet(segnet_path)[0] if segnet_path and env_cfg.input == "semantic" else None
     env = make_real_proxy_env(env_dict, segnet) if column == "real" else make_env(env_dict)
     nav = base_env(env)
-    if policy is None:
-        policy = SubgoalFollower(nav.config.turn_deg / 2)
+    if isinstance(policy, str):
+        policy = baseline_policy(policy, env)
     probe = CameraReliance(policy, env, **reliance) if reliance else None
     results, plotted = [], {}
     with torch.no_grad():
@@ -174,11 +174,12 @@ def evaluate_baseline(
     name: str, env: Mapping, column: str, trials: int, seed: int, plots_per_layout: int, run_dir: Path,
     homes: Mapping, real_proxy: Mapping | None = None,
 ) -> dict:  # fmt: skip
-    """A row without a checkpoint (``follower``: the scripted sub-goal follower, which never looks;
-    it drives with no camera rendered) in ``env`` with the column's homes."""
+    """A row without a checkpoint and without a camera (none is rendered) in ``env`` with the column's
+    homes: ``follower``, the scripted sub-goal follower (the paper's map alone); ``oracle``, which plans
+    on the true map, clutter included (a privileged upper bound for the action set)."""
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
     env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
-    return {"checkpoint": None, **evaluate_policy(name, None, env_cfg, column, trials, seed, plots_per_layout, run_dir)}
+    return {"checkpoint": None, **evaluate_policy(name, name, env_cfg, column, trials, seed, plots_per_layout, run_dir)}
 
 
 def _cells(result: dict | None, first: int | None) -> dict | None:

@@ -32,7 +32,7 @@ from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import distill
 from abn_torchrl.distill import validate as validate_distill
-from abn_torchrl.envs import HomeNavEnv, follow_episode
+from abn_torchrl.envs import BASELINES, HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.evaluate import (
@@ -60,6 +60,7 @@ def validate(cfg: DictConfig) -> None:
     """Check the whole config before any stage starts."""
     split_env_config(cfg.env)
     require_choices(cfg.tour.layouts, available_layouts(), "tour.layouts")
+    require_choices(cfg.evaluate.baselines, BASELINES, "evaluate.baselines")
     require_positive_int(cfg.tour.image_size, "tour.image_size")
     require_positive_int(cfg.tour.frames_in_strip, "tour.frames_in_strip")
     if not cfg.tour.seeds:
@@ -109,9 +110,9 @@ def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, r
     e, homes, task = cfg.evaluate, OmegaConf.to_container(cfg.homes), task_overrides(cfg)
     plots = e.trajectory_plots_per_layout
     real = evaluate_checkpoint(checkpoint, "real", e.trials, e.seed, plots, run_dir, homes, task, real_proxy=proxy)
-    followers = [evaluate_baseline("follower", cfg.env, column, e.trials, e.seed, plots, run_dir, homes, proxy)
-                 for column in ("seen", "real")]  # fmt: skip
-    print(write_navigation([sim, real, *followers], run_dir, e.trials, e.seed, real_trials=e.real_trials_in_table))
+    baselines = [evaluate_baseline(name, cfg.env, column, e.trials, e.seed, plots, run_dir, homes, proxy)
+                 for name in e.baselines for column in ("seen", "real")]  # fmt: skip
+    print(write_navigation([sim, real, *baselines], run_dir, e.trials, e.seed, real_trials=e.real_trials_in_table))
     if real["input"] == "semantic":
         demo_cfg = OmegaConf.create({"dqn_checkpoint": checkpoint, "attention_checkpoint": branch, "fps": 4,
                                      "layouts": list(cfg.tour.layouts), "seed": e.seed, "real_proxy": proxy,

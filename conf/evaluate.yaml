@@ -9,7 +9,8 @@ defaults:
   - _self_
 
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
-baselines: [follower]        # rows without a checkpoint: follower = the scripted sub-goal follower (never looks)
+baselines: [follower, oracle]  # rows without a checkpoint or camera: follower = the scripted sub-goal follower
+                               # (the paper's map alone); oracle = plans on the true map, clutter included (upper bound)
 columns: [seen, unseen, real]  # seen / unseen homes in the sim look; real: the real proxy in the seen homes.
                              # env.appearance=sim picks [seen, unseen], env.appearance=real picks [real]
 reliance:                    # camera reliance, on the seen column's trials: of the states with clutter in view

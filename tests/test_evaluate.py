@@ -96,7 +96,7 @@ def test_camera_reliance_is_zero_for_a_policy_that_never_looks(tmp_path):
     follower = evaluate_baseline("follower", env, "seen", 2, 2000000, 0, tmp_path, HOMES)
     assert follower["successes"] == 0
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": ["semantic"]})
-    probed = evaluate_policy("follower", None, blind, "seen", 2, 2000000, 0, tmp_path,
+    probed = evaluate_policy("follower", "follower", blind, "seen", 2, 2000000, 0, tmp_path,
                              reliance={"max_distance_m": 1.5, "min_pixels": 8})  # fmt: skip
     reliance = probed["camera_reliance"]
     assert reliance["states"] > 0 and reliance["changed"] == 0  # its action never depends on the picture
@@ -116,7 +116,7 @@ def configured(*overrides: str):
         ("env.input=depth", "env.input is fixed by the checkpoint"),
         ("env.appearance=cartoon", "columns (or env.appearance)"),
         ("columns=[seen,lab]", "columns (or env.appearance)"),
-        ("baselines=[oracle]", "baselines: unknown or empty ['oracle']"),
+        ("baselines=[psychic]", "baselines: unknown or empty ['psychic']"),
         ("homes.unseen=[living_room]", "homes.unseen: "),
         ("homes.seen=[nowhere]", "homes.seen: unknown layout 'nowhere'"),
         ("reliance.max_distance_m=abc", "reliance.max_distance_m must be a number"),

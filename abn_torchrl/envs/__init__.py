@@ -4,12 +4,13 @@ from abn_torchrl.envs.clutter import ClutterConfig
 from abn_torchrl.envs.core import ACTION_NAMES, HomeNavConfig, HomeNavCore, Rewards
 from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
 from abn_torchrl.envs.factory import make_env
-from abn_torchrl.envs.follower import SubgoalFollower, follow_episode
+from abn_torchrl.envs.follower import BASELINES, OracleFollower, SubgoalFollower, baseline_policy, follow_episode
 from abn_torchrl.envs.gym_env import HomeNavGymEnv
 from abn_torchrl.envs.home_nav import HomeNavEnv
 
 __all__ = [
     "ACTION_NAMES",
+    "BASELINES",
     "ClutterConfig",
     "Episode",
     "EpisodeSampler",
@@ -17,8 +18,10 @@ __all__ = [
     "HomeNavCore",
     "HomeNavEnv",
     "HomeNavGymEnv",
+    "OracleFollower",
     "Rewards",
     "SubgoalFollower",
+    "baseline_policy",
     "follow_episode",
     "World",
     "make_env",

@@ -3,16 +3,13 @@ and detours that resume the sub-goal sequence."""
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
-import torch
 
-from abn_torchrl.envs import HomeNavEnv, follow_episode
+from abn_torchrl.envs import HomeNavEnv, OracleFollower, follow_episode
 from abn_torchrl.envs.clutter import ClutterConfig, densify
-from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT
-from abn_torchrl.planning import plan_path
+from abn_torchrl.envs.evaluation import rollout_episode
+from abn_torchrl.envs.follower import true_map_path
 from abn_torchrl.scene.geometry import rects_overlap
 from abn_torchrl.scene.layout import items_footprints
 
@@ -59,7 +56,7 @@ def test_placement_rules(cluttered):
         for i, item in enumerate(layout.clutter):
             others = mapped + [other.rect for j, other in enumerate(layout.clutter) if j != i]
             assert not any(rects_overlap(item.rect, other) for other in others), f"seed {seed}: {item.kind} overlaps"
-        assert _true_map_path(episode, radius + 0.02) is not None, f"seed {seed}: goal not reachable"
+        assert true_map_path(episode, radius) is not None, f"seed {seed}: goal not reachable"
 
 
 def test_blind_follower_collides_with_the_clutter(cluttered):
@@ -90,14 +87,27 @@ def test_a_sub_goal_covered_by_clutter_is_reached_from_where_the_robot_fits(clut
 
 def test_a_detour_round_a_blocking_item_resumes_the_sub_goals_and_earns_every_r_goal():
     tracked = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, subgoal_track_radius=1.0, **SMALL)
-    radius = tracked.config.robot_radius
+    oracle = OracleFollower(tracked, tracked.config.turn_deg / 2)  # drives round the clutter it knows
     for seed, episode in episodes(tracked, range(4)):
-        detour = next(p for m in (0.15, 0.1, 0.06) if (p := _true_map_path(episode, radius + m)) is not None)
-        rewards, indices = _drive(tracked, seed, detour)
+        recorded = RecordSubgoal(oracle, tracked)
+        rollout = rollout_episode(tracked, recorded, seed)
+        indices = recorded.indices
+        assert not rollout["next", "collision"].any() and rollout["next", "success"][-1].item(), f"seed {seed}"
         assert tracked.core.progress.index == len(episode.subgoals) - 1
         assert indices == sorted(indices)  # the sub-goal sequence only moves on
+        rewards = rollout["next", "reward"].squeeze(-1).tolist()
         goals = [round(r / 30.0) for r in rewards]  # r_goal = 30, the progress term is at most 1 per step
         assert sum(goals) == len(episode.subgoals), f"seed {seed}: {sum(goals)} r_goal for {len(episode.subgoals)}"
+
+
+def test_the_oracle_plans_round_the_clutter_and_the_follower_does_not(cluttered):
+    for _, episode in episodes(cluttered, range(4)):
+        path = true_map_path(episode, cluttered.config.robot_radius)
+        assert path is not None
+        dense = densify(path)
+        assert (episode.world.clearance(dense) >= cluttered.config.robot_radius).all()
+        clutter = items_footprints(episode.world.layout.clutter, cluttered.config.robot_height)
+        assert (clutter.clearance(densify(episode.path)) < cluttered.config.robot_radius).any()  # the map path hits it
 
 
 def test_bad_clutter_options_name_the_key():
@@ -109,34 +119,12 @@ def test_bad_clutter_options_name_the_key():
         HomeNavEnv("living_room", clutter={"count": 3}, **SMALL)
 
 
-def _true_map_path(episode, inflation: float):
-    """An RRT* path on the true map, clutter included (what a robot that knew the clutter would drive)."""
-    world = episode.world
-    cmap = world.clearance_map
-    try:
-        return plan_path(lambda x, y: cmap.clearance_at(x, y) >= inflation, world.layout.bounds,
-                         episode.start[:2], episode.goal, seed=0)  # fmt: skip
-    except Exception:
-        return None
+class RecordSubgoal:
+    """Wraps a policy; records the env's current sub-goal index at every step."""
 
+    def __init__(self, policy, env) -> None:
+        self.policy, self.env, self.indices = policy, env, []
 
-def _drive(env, seed: int, waypoints: np.ndarray) -> tuple[list[float], list[int]]:
-    """Follow ``waypoints`` (turn toward the next, then forward) until the episode ends."""
-    env.set_seed(seed)
-    td = env.reset()
-    rewards, indices, target = [], [], 1
-    while not td["done"].item():
-        x, y, yaw = env.pose
-        while target < len(waypoints) - 1 and math.dist((x, y), waypoints[target]) < 0.2:
-            target += 1
-        tx, ty = waypoints[target]
-        angle = math.remainder(math.atan2(ty - y, tx - x) - yaw, 2 * math.pi)
-        tolerance = math.radians(env.config.turn_deg / 2)
-        action = FORWARD if abs(angle) <= tolerance else (TURN_LEFT if angle > 0 else TURN_RIGHT)
-        td["action"] = torch.tensor(action)
-        td = env.step(td)["next"]
-        assert not td["collision"].item(), f"seed {seed}: the detour hit something at {env.pose}"
-        rewards.append(td["reward"].item())
-        indices.append(env.core.progress.index)
-    assert td["success"].item()
-    return rewards, indices
+    def __call__(self, tensordict):
+        self.indices.append(self.env.core.progress.index)
+        return self.policy(tensordict)
