@@ -25,6 +25,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, ListConfig, OmegaConf
 from tqdm import tqdm
 
+from abn_torchrl.agents import load_dqn, load_segnet, training_seeds, validate_real_proxy
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError
@@ -44,8 +45,6 @@ from abn_torchrl.record import save_reliance_figure
 from abn_torchrl.scene import save_topdown
 from abn_torchrl.scene.homes import load_homes
 from abn_torchrl.scene.layout import LayoutError, resolve_scene_path
-from abn_torchrl.train_dqn import load_dqn
-from abn_torchrl.train_segnet import load_segnet, load_segnet_view_seeds
 
 INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation", "blind": "Blind (no camera)"}
 # what the network was trained to read: an evaluation may not change these
@@ -312,42 +311,6 @@ def require_unseen(trained: list[str], unseen: list[str], path: str | Path) -> N
     if shared:
         raise ConfigError(f"homes.unseen: {path} was trained in {shared}; the unseen split must hold homes no "
                           f"training run used (its env.layout: {list(trained)})")  # fmt: skip
-
-
-def training_seeds(train_cfg: DictConfig, path: str | Path) -> dict[str, range]:
-    """The episode seeds a DQN checkpoint's run trained on and picked its best agent on (its stored config):
-    training episodes stay below ``eval_seed`` (``train_dqn.validate``), then come its evaluation episodes."""
-    return {f"the training run of {path} (below its eval_seed + train.eval_episodes)":
-            range(0, train_cfg.eval_seed + train_cfg.train.eval_episodes)}  # fmt: skip
-
-
-def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig],
-                        planned_segnet: tuple[int, dict[str, range]] | None = None) -> dict[str, range]:  # fmt: skip
-    """The real-proxy checks of every app that runs agents there (evaluate, real_demo, pipeline):
-    a held-out appearance, an env config each agent (``{name: its env config}``) runs under, and for the
-    semantic agents a SegNet trained on images of their size: the loadable ``real_proxy.segnet``, or
-    ``planned_segnet`` (image size, view seeds) for one the caller has yet to train. Returns the episode
-    seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
-    if real_proxy.env.appearance == "sim":
-        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
-    for env in agents.values():
-        split_env_config(OmegaConf.merge(env, real_proxy.env))
-    semantic = {name: env for name, env in agents.items() if env.input == "semantic"}
-    if not semantic:
-        return {}
-    if planned_segnet is None:
-        try:
-            _, size = load_segnet(real_proxy.segnet)
-            views = load_segnet_view_seeds(real_proxy.segnet)
-        except CheckpointError as err:
-            raise ConfigError(f"real_proxy.segnet: {err}") from None
-        what, trained = "real_proxy.segnet", "was trained"
-    else:
-        (size, views), what, trained = planned_segnet, "the run's SegNet", "will train"
-    for name, env in semantic.items():
-        if env.image_size != size:
-            raise ConfigError(f"{what} {trained} on {size} px images; {name} reads {env.image_size} px")
-    return {f"the views of {what} ({key})": seeds for key, seeds in views.items()}
 
 
 def checkpoints_of(cfg: DictConfig) -> list[str]:

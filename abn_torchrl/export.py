@@ -35,7 +35,7 @@ def export_agent(run: Path, destination: Path, evaluation: dict, command: str) -
         f"{evaluation['successes']}/{evaluation['trials']} successes, mean final distance "
         f"{evaluation['mean_final_distance_m']:.2f} m, {evaluation['collisions']} collisions, "
         f"SPL {evaluation['spl']:.2f}\n"
-        f'- load: `abn_torchrl.train_dqn.load_dqn("{destination}")`\n',
+        f'- load: `abn_torchrl.agents.load_dqn("{destination}")`\n',
     )
     return destination, card
 

@@ -26,12 +26,13 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from abn_torchrl.agents import stored_config, training_seeds, validate_real_proxy, view_seeds
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import distill
-from abn_torchrl.distill import validate as validate_distill
+from abn_torchrl.distillation import validate_settings as validate_distill
 from abn_torchrl.envs import BASELINES, HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
@@ -39,19 +40,17 @@ from abn_torchrl.evaluate import (
     TASK_KEYS,
     evaluate_baseline,
     evaluate_checkpoint,
-    training_seeds,
     validate_homes,
-    validate_real_proxy,
     write_navigation,
 )
-from abn_torchrl.faithfulness import explain
-from abn_torchrl.faithfulness import validate_settings as validate_explain_settings
+from abn_torchrl.explain.quality import explain
+from abn_torchrl.explain.quality import validate_settings as validate_explain_settings
 from abn_torchrl.real_demo import real_demo
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
-from abn_torchrl.train_dqn import stored_config, train
+from abn_torchrl.train_dqn import train
 from abn_torchrl.train_dqn import validate as validate_training
-from abn_torchrl.train_segnet import data_env_config, view_seeds
+from abn_torchrl.train_segnet import data_env_config
 from abn_torchrl.train_segnet import run as train_segnet
 from abn_torchrl.train_segnet import validate as validate_segnet
 

@@ -13,19 +13,16 @@ import hydra
 import torch
 from omegaconf import DictConfig, OmegaConf
 
+from abn_torchrl.agents import load_branch, load_dqn_network, load_segnet, training_seeds, validate_real_proxy
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
-from abn_torchrl.distill import load_branch
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
-from abn_torchrl.evaluate import training_seeds, validate_real_proxy
 from abn_torchrl.explain.figures import save_rollout_gif
 from abn_torchrl.modules import MAP_VARIANTS, make_explained_policy
 from abn_torchrl.scene import available_layouts
-from abn_torchrl.train_dqn import load_dqn_network
-from abn_torchrl.train_segnet import load_segnet
 
 
 def _load(key: str, load, *args):

@@ -30,6 +30,7 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record import CSVLogger, TensorboardLogger
 from tqdm import tqdm
 
+from abn_torchrl.agents import build_network, stored_config
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
@@ -38,9 +39,9 @@ from abn_torchrl.config import ConfigError, require_choices, require_number, req
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.envs.factory import split_env_config
-from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork, make_q_actor
+from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
-from abn_torchrl.transforms import SelectInput, WorkerMultiStep, split_streams
+from abn_torchrl.transforms import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
@@ -123,19 +124,6 @@ def validate_ray(t: DictConfig) -> None:
                               "(train.ray.num_cpus): the collector actors could never all start")  # fmt: skip
 
 
-def build_network(cfg: DictConfig) -> NavQNetwork:
-    """The Q-network for ``cfg.env.input`` and ``cfg.model``."""
-    env_config, transform = split_env_config(cfg.env)
-    return NavQNetwork(
-        in_channels=SelectInput(transform["input"]).channels,
-        channels=tuple(cfg.model.channels),
-        subgoal_channels=cfg.model.subgoal_channels,
-        hidden=cfg.model.hidden,
-        image_size=env_config.image_size,
-        subgoal_scalars=2 + 3 * bool(transform.get("previous_action", False)),
-    )
-
-
 def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = None):
     """The collector's env: ``make_env`` plus an episode-return counter. Runs in each worker, so it
     also sets that process's torch threads (the policy forward there must not oversubscribe)."""
@@ -143,30 +131,6 @@ def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = 
     env = make_env(env_cfg, seed=seed)
     env.append_transform(RewardSum())
     return env
-
-
-def stored_config(state: dict) -> DictConfig:
-    """The training config stored in a ``dqn`` checkpoint, without the options removed since (``env.shader``:
-    the renderer always uses the minimal shader)."""
-    cfg = OmegaConf.create(state.get("config", {}))
-    if "env" in cfg:
-        cfg.env.pop("shader", None)
-    return cfg
-
-
-def load_dqn_network(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
-    """The trained Q-network (eval mode) and the training config stored in a ``dqn`` checkpoint."""
-    state = load_checkpoint(path, "dqn")
-    cfg = stored_config(state)
-    network = build_network(cfg)
-    load_state(DQNLoss(make_q_actor(network), delay_value=True), state["loss"], "network", path)
-    return network.eval(), cfg
-
-
-def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
-    """The greedy Q-value actor and the training config stored in a ``dqn`` checkpoint."""
-    network, cfg = load_dqn_network(path)
-    return make_q_actor(network).eval(), cfg
 
 
 def resolve_resume(cfg: DictConfig, run_dir: Path) -> Path | None:

@@ -21,9 +21,10 @@ import torch.nn.functional as F
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
+from abn_torchrl.agents import view_seeds
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.checkpoint import load_checkpoint, load_state, save_checkpoint
+from abn_torchrl.checkpoint import save_checkpoint
 from abn_torchrl.config import ConfigError, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses
@@ -79,13 +80,6 @@ def validate(cfg: DictConfig) -> None:
     # the held-out views must come from other episodes than the training views
     require_disjoint_seeds("segnet.val_seed", ranges["segnet.val_seed"],
                            {"segnet.train_seed": ranges["segnet.train_seed"]})  # fmt: skip
-
-
-def view_seeds(s: DictConfig | dict) -> dict[str, range]:
-    """The episode seeds the SegNet's training and held-out views come from, given its ``segnet`` config:
-    each episode gives at least one image, so they stay in ``[seed, seed + images)``."""
-    return {"segnet.train_seed": range(s["train_seed"], s["train_seed"] + s["train_images"]),
-            "segnet.val_seed": range(s["val_seed"], s["val_seed"] + s["val_images"])}  # fmt: skip
 
 
 def data_env_config(cfg: DictConfig) -> dict:
@@ -209,22 +203,6 @@ def train_segnet(net: SegNet, rgb: torch.Tensor, labels: torch.Tensor, s: DictCo
 
 def build_segnet(s: DictConfig) -> SegNet:
     return SegNet(n_classes=len(SEMANTIC_CLASSES), channels=tuple(s.channels), convs_per_stage=s.convs_per_stage)
-
-
-def load_segnet(path: str | Path) -> tuple[SegNet, int]:
-    """The trained SegNet (eval mode) stored in a ``segnet`` checkpoint, and the image side it was trained on."""
-    state = load_checkpoint(path, "segnet")
-    net = SegNet(
-        n_classes=state["n_classes"], channels=tuple(state["channels"]), convs_per_stage=state["convs_per_stage"]
-    )
-    load_state(net, state["state"], "SegNet", path)
-    return net.eval(), state["image_size"]
-
-
-def load_segnet_view_seeds(path: str | Path) -> dict[str, range]:
-    """:func:`view_seeds` of the SegNet checkpoint at ``path`` (empty for a checkpoint without its config)."""
-    config = load_checkpoint(path, "segnet").get("config") or {}
-    return view_seeds(config["segnet"]) if "segnet" in config else {}
 
 
 def save_prediction_grid(filename: Path, net: SegNet, sets: dict[str, tuple[torch.Tensor, torch.Tensor]], n: int):

@@ -25,10 +25,11 @@ from omegaconf import OmegaConf
 from tensordict.nn import TensorDictSequential
 from torchrl.modules import EGreedyModule
 
+from abn_torchrl.agents import build_network
 from abn_torchrl.collectors import make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR
 from abn_torchrl.modules import make_q_actor
-from abn_torchrl.train_dqn import build_network, make_training_env
+from abn_torchrl.train_dqn import make_training_env
 
 ENV_OVERRIDES = ["env.input=semantic", "env.layout=[living_room]", "env.image_size=64"]
 

@@ -43,8 +43,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     if args.dqn:
-        from abn_torchrl.distill import load_branch
-        from abn_torchrl.train_dqn import load_dqn_network
+        from abn_torchrl.agents import load_branch, load_dqn_network
 
         dqn, cfg = load_dqn_network(args.dqn)
         branch = load_branch(args.branch, dqn) if args.branch else AttentionBranch(dqn.feature_channels).eval()

@@ -15,4 +15,5 @@ hydra:
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S}_explain
   job:
+    name: explain          # the app is explain/__main__.py: its log is explain.log, not __main__.log
     chdir: false

@@ -6,11 +6,12 @@ import pytest
 import torch
 import yaml
 
+from abn_torchrl.agents import load_dqn, load_dqn_network
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
-from abn_torchrl.train_dqn import load_dqn, load_dqn_network, train, validate
+from abn_torchrl.train_dqn import train, validate
 
 TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
@@ -151,8 +152,8 @@ def test_corrupt_and_mismatched_checkpoints_give_clear_errors(compose_config, tm
 def test_loss_decreases_on_a_fixed_batch(compose_config):
     from torchrl.objectives import DQNLoss
 
+    from abn_torchrl.agents import build_network
     from abn_torchrl.modules import make_q_actor
-    from abn_torchrl.train_dqn import build_network
 
     torch.manual_seed(0)
     cfg = compose_config("train_dqn", TINY)
@@ -234,9 +235,10 @@ def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced(compos
     from tensordict.nn import TensorDictSequential
     from torchrl.modules import EGreedyModule
 
+    from abn_torchrl.agents import build_network
     from abn_torchrl.collectors import make_collector, sync_weights
     from abn_torchrl.modules import make_q_actor
-    from abn_torchrl.train_dqn import build_network, make_training_env
+    from abn_torchrl.train_dqn import make_training_env
 
     cfg = compose_config("train_dqn", TINY)
     network = build_network(cfg)

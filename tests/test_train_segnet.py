@@ -10,13 +10,13 @@ import pytest
 import torch
 from omegaconf import OmegaConf
 
+from abn_torchrl.agents import load_segnet
 from abn_torchrl.config import ConfigError
 from abn_torchrl.modules import SegNet
 from abn_torchrl.train_segnet import (
     augment,
     confusion,
     iou_metrics,
-    load_segnet,
     render_views,
     run,
     score,

@@ -1,4 +1,15 @@
-"""Explanations: attention-map figures (per-action averages, sub-goal sweeps, rollout GIFs)."""
+"""Explanations of the DQN's decisions.
+
+- :mod:`~abn_torchrl.explain.figures`: attention-map figures (per-action averages, sub-goal sweeps, rollout
+  GIFs), re-exported here;
+- :mod:`~abn_torchrl.explain.saliency`, :mod:`~abn_torchrl.explain.visual_backprop`: the saliency methods
+  (the attention map and its baselines);
+- :mod:`~abn_torchrl.explain.metrics`: deletion / insertion curves and their AUC;
+- :mod:`~abn_torchrl.explain.statistics`: episode-bootstrap intervals and paired tests;
+- :mod:`~abn_torchrl.explain.sanity`: the model-randomisation sanity check's models and rank correlation;
+- :mod:`~abn_torchrl.explain.quality`, :mod:`~abn_torchrl.explain.quality_figures`: the explanation-quality
+  study (scores, statistics over runs, tables) and its figures; ``python -m abn_torchrl.explain`` runs it.
+"""
 
 from abn_torchrl.explain.figures import (
     input_to_rgb,

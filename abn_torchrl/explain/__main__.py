@@ -1,5 +1,52 @@
-"""``python -m abn_torchrl.explain``: the explanation-quality report (:mod:`abn_torchrl.faithfulness`)."""
+"""``python -m abn_torchrl.explain [runs=...]``: the explanation-quality study of (DQN, attention branch) pairs.
 
-from abn_torchrl.faithfulness import main
+How faithful each saliency method is to the frozen DQN's decisions on held-out states: deletion and
+insertion AUCs with episode-bootstrap intervals, paired tests against the attention map, per-run spread,
+and the model-randomisation sanity check (:mod:`abn_torchrl.explain.quality`) -> ``explain.json``,
+``auc.md``, curve plots and map grids in the run folder.
+"""
 
-main()
+from __future__ import annotations
+
+import hydra
+from omegaconf import DictConfig
+
+from abn_torchrl.app import run_app
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
+from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.distillation import validate_settings as validate_distill
+from abn_torchrl.explain.quality import REFERENCE, explain, validate_settings
+
+
+def validate(cfg: DictConfig) -> None:
+    validate_settings(cfg)
+    validate_distill(cfg)  # the sanity check retrains a branch with these settings
+    if not cfg.runs:
+        raise ConfigError("runs must name at least one (dqn, branch) checkpoint pair")
+    inputs = {}
+    for name, run in cfg.runs.items():
+        for key, kind in (("dqn", "dqn"), ("branch", "attention_branch")):
+            if run.get(key) is None:
+                raise ConfigError(f"runs.{name}.{key} is missing")
+            try:
+                state = load_checkpoint(run[key], kind)
+            except CheckpointError as err:
+                raise ConfigError(f"runs.{name}.{key}: {err}") from None
+            if kind == "dqn":
+                inputs[name] = (state["config"]["env"]["input"], state["config"]["env"]["image_size"])
+    if len(set(inputs.values())) > 1:
+        raise ConfigError(f"runs must share one input type and image size to be pooled, got {inputs}")
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="explain", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    result, run_dir = run_app(cfg, validate, explain)
+    ours = result["auc"][REFERENCE]
+    print(
+        f"attention AUC (DQN probability): deletion {ours['deletion']['dqn_probability']['mean']:.3f}, "
+        f"insertion {ours['insertion']['dqn_probability']['mean']:.3f}; results in {run_dir}"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,11 +1,12 @@
-"""``python -m abn_torchrl.explain [runs=...]``: how faithful each saliency method is to the DQN.
+"""Explanation quality: how faithful each saliency method is to the frozen DQN, with statistics and tables.
 
 For every (DQN, attention branch) pair in ``runs``: visit held-out states with the DQN -> compute
 each method's map of the DQN's greedy action -> deletion and insertion curves scored by the frozen
 DQN (accuracy and RISE's probability) and by the branch's own output -> AUCs with bootstrap
 intervals that resample whole episodes within each run, paired tests against the attention map,
 pooled over the runs, per run, and their spread across runs -> the model-randomisation sanity
-check -> ``explain.json``, ``auc.md``, curve plots and map grids.
+check -> ``explain.json``, ``auc.md``, curve plots and map grids (:func:`explain`, the stage that
+``python -m abn_torchrl.explain`` and the pipeline run).
 """
 
 from __future__ import annotations
@@ -14,18 +15,15 @@ import json
 import time
 from pathlib import Path
 
-import hydra
 import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from abn_torchrl.app import run_app
+from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
-from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_collected_frames, require_positive_int
-from abn_torchrl.distill import collect_dataset, load_branch, split_by_episode, sweep_picks, train_branch
-from abn_torchrl.distill import validate as validate_distill
+from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
+from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.metrics import MODES, auc, causal_curve
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
@@ -33,7 +31,6 @@ from abn_torchrl.explain.saliency import METHODS, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
-from abn_torchrl.train_dqn import load_dqn_network
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
 REFERENCE = "attention"
@@ -67,26 +64,6 @@ def validate_settings(cfg: DictConfig) -> None:
     if milestones != sorted(set(milestones)) or (milestones and milestones[-1] >= s.epochs):
         raise ConfigError(f"explain.sanity.milestones must be increasing epochs below explain.sanity.epochs "
                           f"({s.epochs}), got {milestones}")  # fmt: skip
-
-
-def validate(cfg: DictConfig) -> None:
-    validate_settings(cfg)
-    validate_distill(cfg)  # the sanity check retrains a branch with these settings
-    if not cfg.runs:
-        raise ConfigError("runs must name at least one (dqn, branch) checkpoint pair")
-    inputs = {}
-    for name, run in cfg.runs.items():
-        for key, kind in (("dqn", "dqn"), ("branch", "attention_branch")):
-            if run.get(key) is None:
-                raise ConfigError(f"runs.{name}.{key} is missing")
-            try:
-                state = load_checkpoint(run[key], kind)
-            except CheckpointError as err:
-                raise ConfigError(f"runs.{name}.{key}: {err}") from None
-            if kind == "dqn":
-                inputs[name] = (state["config"]["env"]["input"], state["config"]["env"]["image_size"])
-    if len(set(inputs.values())) > 1:
-        raise ConfigError(f"runs must share one input type and image size to be pooled, got {inputs}")
 
 
 def forward_chunks(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor):
@@ -145,7 +122,7 @@ def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch
 
 
 def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, images: torch.Tensor,
-                 subgoals: torch.Tensor, picks: torch.Tensor, cfg: DictConfig, out_dir: Path) -> dict:  # fmt: skip
+                 subgoals: torch.Tensor, picks: torch.Tensor, cfg: DictConfig) -> dict:  # fmt: skip
     """Spearman correlation between each method's maps and those of a randomised model: (a) the
     branch re-initialised; (b) the DQN trunk re-initialised and a branch retrained on its actions;
     VisualBackProp and Grad-CAM on the randomised-trunk DQN. Over the first ``sanity.states``
@@ -160,10 +137,8 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
                                              for c in dataset.split(1024)])  # fmt: skip
         dataset["action_value"] = random_dqn.q_values(dataset["dqn_features"])
     train, val = split_by_episode(dataset, cfg.distill.val_fraction, seed)
-    retrain_cfg = OmegaConf.create({"seed": seed, "dqn_checkpoint": "a DQN with a re-initialised trunk",
-                                    "distill": OmegaConf.to_container(cfg.distill) | {
-                                        "epochs": s.epochs, "milestones": list(s.milestones)}})  # fmt: skip
-    random_branch, history = train_branch(random_dqn, train, val, retrain_cfg, out_dir)
+    settings = OmegaConf.to_container(cfg.distill) | {"epochs": s.epochs, "milestones": list(s.milestones)}
+    random_branch, history = train_branch(random_dqn, train, val, OmegaConf.create(settings), seed)
     tests = {
         "attention: branch randomised": ("attention", (dqn, branch), (dqn, reinitialised(branch, seed).eval())),
         "attention: DQN trunk randomised, branch retrained": ("attention", (dqn, branch), (random_dqn, random_branch)),
@@ -335,6 +310,7 @@ def sanity_table(sanity: dict) -> str:
 
 
 def explain(cfg: DictConfig, run_dir: Path) -> dict:
+    """The explanation-quality study of ``cfg.runs`` into ``run_dir``; returns what ``explain.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
     e = cfg.explain
     per_run, sanity, meta, episodes = {}, {}, {}, {}
@@ -352,7 +328,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
         save_saliency_grid(run_dir / name / "examples.png", images[picks].numpy(),
                            {m: r["maps"][picks].numpy() for m, r in per_run[name].items()}, actions,
                            env_cfg["input"])  # fmt: skip
-        sanity[name] = sanity_check(dqn, branch, env_cfg, images, subgoals, picks, cfg, run_dir / name / "sanity")
+        sanity[name] = sanity_check(dqn, branch, env_cfg, images, subgoals, picks, cfg)
         pairs = sanity[name].pop("figure_pairs")
         save_sanity_maps(
             run_dir / name / "sanity.png",
@@ -389,17 +365,3 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
     write_text_atomic(run_dir / "auc.md", table + "\n" + sanity_table(sanity))
     write_text_atomic(run_dir / "explain.json", json.dumps(result, indent=2))
     return result
-
-
-@hydra.main(config_path=str(CONF_DIR), config_name="explain", version_base="1.3")
-def main(cfg: DictConfig) -> None:
-    result, run_dir = run_app(cfg, validate, explain)
-    ours = result["auc"][REFERENCE]
-    print(
-        f"attention AUC (DQN probability): deletion {ours['deletion']['dqn_probability']['mean']:.3f}, "
-        f"insertion {ours['insertion']['dqn_probability']['mean']:.3f}; results in {run_dir}"
-    )
-
-
-if __name__ == "__main__":
-    main()

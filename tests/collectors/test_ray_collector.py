@@ -16,10 +16,11 @@ from tensordict.nn import TensorDictSequential
 from torchrl.modules import EGreedyModule
 
 import abn_torchrl.train_dqn
+from abn_torchrl.agents import build_network, load_dqn
 from abn_torchrl.checkpoint import load_checkpoint
 from abn_torchrl.collectors import CollectorError, make_collector, ray_init_config, sync_weights
 from abn_torchrl.modules import make_q_actor
-from abn_torchrl.train_dqn import build_network, load_dqn, make_training_env, train, validate
+from abn_torchrl.train_dqn import make_training_env, train, validate
 
 pytestmark = pytest.mark.slow
 

@@ -10,8 +10,9 @@ import pytest
 import torch
 
 from abn_torchrl.config import ConfigError
+from abn_torchrl.explain.__main__ import validate
+from abn_torchrl.explain.quality import SCORES, explain, faithfulness_of_run
 from abn_torchrl.explain.saliency import METHODS
-from abn_torchrl.faithfulness import SCORES, explain, faithfulness_of_run, validate
 
 SMALL = ["explain.states=40", "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",

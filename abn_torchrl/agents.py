@@ -1,0 +1,121 @@
+"""Trained agents from their checkpoints: the DQN, its attention branch and the SegNet, and the checks of
+what a stored agent may run on (the episode seeds it trained on, the real proxy it can be evaluated in)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+
+import torch
+from omegaconf import DictConfig, OmegaConf
+from torchrl.objectives import DQNLoss
+
+from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state
+from abn_torchrl.config import ConfigError
+from abn_torchrl.envs.factory import split_env_config
+from abn_torchrl.modules import AttentionBranch, NavQNetwork, SegNet, make_q_actor
+from abn_torchrl.transforms import SelectInput
+
+
+def build_network(cfg: DictConfig) -> NavQNetwork:
+    """The Q-network for ``cfg.env.input`` and ``cfg.model``."""
+    env_config, transform = split_env_config(cfg.env)
+    return NavQNetwork(
+        in_channels=SelectInput(transform["input"]).channels,
+        channels=tuple(cfg.model.channels),
+        subgoal_channels=cfg.model.subgoal_channels,
+        hidden=cfg.model.hidden,
+        image_size=env_config.image_size,
+        subgoal_scalars=2 + 3 * bool(transform.get("previous_action", False)),
+    )
+
+
+def stored_config(state: dict) -> DictConfig:
+    """The training config stored in a ``dqn`` checkpoint, without the options removed since (``env.shader``:
+    the renderer always uses the minimal shader)."""
+    cfg = OmegaConf.create(state.get("config", {}))
+    if "env" in cfg:
+        cfg.env.pop("shader", None)
+    return cfg
+
+
+def load_dqn_network(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
+    """The trained Q-network (eval mode) and the training config stored in a ``dqn`` checkpoint."""
+    state = load_checkpoint(path, "dqn")
+    cfg = stored_config(state)
+    network = build_network(cfg)
+    load_state(DQNLoss(make_q_actor(network), delay_value=True), state["loss"], "network", path)
+    return network.eval(), cfg
+
+
+def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
+    """The greedy Q-value actor and the training config stored in a ``dqn`` checkpoint."""
+    network, cfg = load_dqn_network(path)
+    return make_q_actor(network).eval(), cfg
+
+
+def load_branch(path: str | Path, dqn: NavQNetwork) -> AttentionBranch:
+    """The attention branch (eval mode) stored in an ``attention_branch`` checkpoint, for the feature map of ``dqn``."""
+    state = load_checkpoint(path, "attention_branch")
+    branch = AttentionBranch(dqn.feature_channels, n_actions=3, hidden=tuple(state["hidden"]))
+    load_state(branch, state["branch"], "attention branch", path)
+    return branch.eval()
+
+
+def load_segnet(path: str | Path) -> tuple[SegNet, int]:
+    """The trained SegNet (eval mode) stored in a ``segnet`` checkpoint, and the image side it was trained on."""
+    state = load_checkpoint(path, "segnet")
+    net = SegNet(
+        n_classes=state["n_classes"], channels=tuple(state["channels"]), convs_per_stage=state["convs_per_stage"]
+    )
+    load_state(net, state["state"], "SegNet", path)
+    return net.eval(), state["image_size"]
+
+
+def view_seeds(s: DictConfig | dict) -> dict[str, range]:
+    """The episode seeds the SegNet's training and held-out views come from, given its ``segnet`` config:
+    each episode gives at least one image, so they stay in ``[seed, seed + images)``."""
+    return {"segnet.train_seed": range(s["train_seed"], s["train_seed"] + s["train_images"]),
+            "segnet.val_seed": range(s["val_seed"], s["val_seed"] + s["val_images"])}  # fmt: skip
+
+
+def load_segnet_view_seeds(path: str | Path) -> dict[str, range]:
+    """:func:`view_seeds` of the SegNet checkpoint at ``path`` (empty for a checkpoint without its config)."""
+    config = load_checkpoint(path, "segnet").get("config") or {}
+    return view_seeds(config["segnet"]) if "segnet" in config else {}
+
+
+def training_seeds(train_cfg: DictConfig, path: str | Path) -> dict[str, range]:
+    """The episode seeds a DQN checkpoint's run trained on and picked its best agent on (its stored config):
+    training episodes stay below ``eval_seed`` (``train_dqn.validate``), then come its evaluation episodes."""
+    return {f"the training run of {path} (below its eval_seed + train.eval_episodes)":
+            range(0, train_cfg.eval_seed + train_cfg.train.eval_episodes)}  # fmt: skip
+
+
+def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig],
+                        planned_segnet: tuple[int, dict[str, range]] | None = None) -> dict[str, range]:  # fmt: skip
+    """The real-proxy checks of every app that runs agents there (evaluate, real_demo, pipeline):
+    a held-out appearance, an env config each agent (``{name: its env config}``) runs under, and for the
+    semantic agents a SegNet trained on images of their size: the loadable ``real_proxy.segnet``, or
+    ``planned_segnet`` (image size, view seeds) for one the caller has yet to train. Returns the episode
+    seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
+    if real_proxy.env.appearance == "sim":
+        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+    for env in agents.values():
+        split_env_config(OmegaConf.merge(env, real_proxy.env))
+    semantic = {name: env for name, env in agents.items() if env.input == "semantic"}
+    if not semantic:
+        return {}
+    if planned_segnet is None:
+        try:
+            _, size = load_segnet(real_proxy.segnet)
+            views = load_segnet_view_seeds(real_proxy.segnet)
+        except CheckpointError as err:
+            raise ConfigError(f"real_proxy.segnet: {err}") from None
+        what, trained = "real_proxy.segnet", "was trained"
+    else:
+        (size, views), what, trained = planned_segnet, "the run's SegNet", "will train"
+    for name, env in semantic.items():
+        if env.image_size != size:
+            raise ConfigError(f"{what} {trained} on {size} px images; {name} reads {env.image_size} px")
+    return {f"the views of {what} ({key})": seeds for key, seeds in views.items()}
