@@ -214,7 +214,11 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
     overrides = [
         f"env.layout=[{layout}]", "env.clutter.max_count=0", "env.image_size=16", "env.max_steps=40",
         "model.channels=[8,16,16]",
-        "model.hidden=32", "train.frames=8000", "train.num_workers=1", "train.frames_per_batch=32",
+        # in-process: at 8 updates per 32 frames this toy's greedy policy changes from batch to batch, and
+        # multiasync's workers act one batch behind (measured: agreement 0.5 with the current weights, 0.94-1.0
+        # with the last sync's), which this 8000-frame budget does not absorb
+        "model.hidden=32", "train.frames=8000", "train.num_workers=1", "train.collector=multisync",
+        "train.frames_per_batch=32",
         "train.batch_size=32", "train.learning_starts=256", "train.updates_per_batch=8", "train.lr=1e-3",
         "train.loss=l2", "train.eps_frames=4000", "train.eps_init=1.0", "train.eps_end=0.05",
         "train.target_update_interval=50", "train.eval_episodes=5", "train.eval_every_frames=100000",
