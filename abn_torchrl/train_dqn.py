@@ -11,10 +11,14 @@ an Optuna sweep (``+sweep=optuna_dqn``).
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import json
 import os
 import time
+from collections import deque
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 
@@ -22,12 +26,13 @@ import hydra
 import numpy as np
 import torch
 from omegaconf import DictConfig, OmegaConf
+from tensordict import TensorDictBase
 from tensordict.nn import TensorDictSequential
 from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.envs import RewardSum
 from torchrl.modules import EGreedyModule
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
-from torchrl.record import CSVLogger, TensorboardLogger
+from torchrl.record.loggers import get_logger
 from tqdm import tqdm
 
 from abn_torchrl.agents import build_network, stored_config
@@ -171,10 +176,124 @@ def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
                           f"resume={checkpoint} to start from it on purpose")  # fmt: skip
 
 
-def make_logger(cfg: DictConfig, run_dir: Path):
-    if cfg.train.logger == "tensorboard":
-        return TensorboardLogger(exp_name="dqn", log_dir=str(run_dir / "logs"))
-    return CSVLogger(exp_name="dqn", log_dir=str(run_dir / "logs"))
+@dataclass
+class TrainState:
+    """What a run has done besides its modules' weights: frames, optimiser steps, training wall time,
+    the best periodic evaluation so far and the last one (with the frame count it ran at)."""
+
+    frames: int = 0
+    updates: int = 0
+    wall_time_s: float = 0.0
+    best: dict = field(default_factory=lambda: {"success_rate": -1.0, "frames": 0})
+    eval: dict = field(default_factory=dict)
+    evaluated_at: int | None = None
+
+    def state_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+    def load_state_dict(self, state: Mapping) -> None:
+        defaults = TrainState()
+        for f in dataclasses.fields(self):
+            setattr(self, f.name, state.get(f.name, getattr(defaults, f.name)))
+
+
+class Learner:
+    """The DQN's torchrl pieces: Q-value actor, epsilon-greedy exploration, ``DQNLoss`` with its
+    target updater, Adam, and the replay buffer fed with n-step transitions per worker stream."""
+
+    def __init__(self, cfg: DictConfig) -> None:
+        t = cfg.train
+        self.actor = make_q_actor(build_network(cfg))
+        self.egreedy = EGreedyModule(self.actor.spec, eps_init=t.eps_init, eps_end=t.eps_end,
+                                     annealing_num_steps=t.eps_frames)  # fmt: skip
+        self.explore = TensorDictSequential(self.actor, self.egreedy)
+        self.loss = DQNLoss(self.actor, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn)
+        self.loss.make_value_estimator(gamma=t.gamma)
+        if t.target_update == "hard":
+            self.target = HardUpdate(self.loss, value_network_update_interval=t.target_update_interval)
+        else:
+            self.target = SoftUpdate(self.loss, tau=t.soft_update_tau)
+        self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
+        self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
+        self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
+        self.grad_clip = t.grad_clip
+
+    def store(self, batch: TensorDictBase) -> None:
+        """Add a collector batch to the replay buffer as (n-step) transitions."""
+        kept = batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS], TRAJ_KEY)
+        for stream in split_streams(kept):
+            ready = self.multistep(stream)
+            if ready is not None:
+                self.buffer.extend(ready.exclude("collector", *MULTISTEP_EXTRAS))
+
+    def update(self, steps: int) -> float:
+        """``steps`` optimiser steps on replayed batches, each followed by the target update; the last loss."""
+        for _ in range(steps):
+            loss_td = self.loss(self.buffer.sample())
+            self.optimizer.zero_grad()
+            loss_td["loss"].backward()
+            torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.grad_clip)
+            self.optimizer.step()
+            self.target.step()
+        return loss_td["loss"].item()
+
+    def state_dict(self) -> dict:
+        return {"loss": self.loss.state_dict(), "optimizer": self.optimizer.state_dict(),
+                "egreedy": self.egreedy.state_dict()}  # fmt: skip
+
+    def load_state_dict(self, state: Mapping, source: Path) -> None:
+        load_state(self.loss, state["loss"], "network and target network", source)
+        load_state(self.optimizer, state["optimizer"], "optimiser", source)
+        load_state(self.egreedy, state["egreedy"], "exploration state", source)
+
+
+def save_run(path: Path, learner: Learner, state: TrainState, cfg: DictConfig) -> None:
+    """A resumable ``dqn`` checkpoint: the learner, the run state, torch's RNG and the whole config."""
+    payload = {"kind": "dqn", **learner.state_dict(), **state.state_dict(), "torch_rng": torch.get_rng_state()}
+    save_checkpoint(path, payload | {"config": OmegaConf.to_container(cfg, resolve=True)})
+
+
+def restore(cfg: DictConfig, run_dir: Path, learner: Learner, state: TrainState) -> None:
+    """Continue from ``resume`` or the run folder's own checkpoint, if there is one: weights, optimiser,
+    exploration, run state and RNG; the CSV curves are cut back to the checkpoint, and the source's
+    ``best.pt`` is copied into a new run folder."""
+    resume = resolve_resume(cfg, run_dir)
+    if resume is None:
+        return
+    stored = load_checkpoint(resume, "dqn")
+    if not cfg.resume:
+        check_same_run(cfg, OmegaConf.to_container(stored_config(stored)), resume)
+    missing = [key for key in ("optimizer", "egreedy", "torch_rng") if key not in stored]
+    if missing:
+        raise CheckpointError(f"checkpoint {resume} cannot be resumed: it holds no {', '.join(missing)} "
+                              "(an exported agent keeps only the networks)")  # fmt: skip
+    learner.load_state_dict(stored, resume)
+    state.load_state_dict(stored)
+    if state.evaluated_at != state.frames:  # the last evaluation is only kept if it ran at the checkpoint
+        state.eval, state.evaluated_at = {}, None
+    torch.set_rng_state(stored["torch_rng"])
+    trim_csv_scalars(run_dir / "logs", state.frames)  # drop what a killed run logged after its checkpoint,
+    if state.evaluated_at != state.frames:  # and an evaluation at the checkpoint's frames that it missed
+        trim_csv_scalars(run_dir / "logs", state.frames - 1, names=EVAL_SCALARS)
+    print(f"resuming from {resume} at {state.frames} frames")
+    source = Path(resume)
+    source_best = source.parent / "best.pt" if source.is_file() else source / "checkpoints" / "best.pt"
+    own_best = run_dir / "checkpoints" / "best.pt"
+    if source_best.is_file() and not own_best.is_file():
+        copy_atomic(source_best, own_best)
+
+
+def periodic_evaluation(env, learner: Learner, seeds: list[int], state: TrainState, logger, save_best) -> None:
+    """Greedy trials on the fixed evaluation seeds, logged; a new best is saved through ``save_best``."""
+    with torch.no_grad():
+        metrics = summarize(run_trials(env, learner.actor, seeds))
+    for name in EVAL_SCALARS:
+        logger.log_scalar(name, metrics[name.removeprefix("eval_")], step=state.frames)
+    state.eval, state.evaluated_at = metrics, state.frames
+    if metrics["success_rate"] > state.best["success_rate"]:
+        state.best = {"success_rate": metrics["success_rate"], "frames": state.frames,
+                      "wall_time_s": state.wall_time_s}  # fmt: skip
+        save_best()
 
 
 def train(cfg: DictConfig, run_dir: Path) -> dict:
@@ -183,158 +302,89 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     torch.manual_seed(cfg.seed)
     t = cfg.train
     env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
-    network = build_network(cfg)
-    actor = make_q_actor(network)
-    egreedy = EGreedyModule(actor.spec, eps_init=t.eps_init, eps_end=t.eps_end, annealing_num_steps=t.eps_frames)
-    explore = TensorDictSequential(actor, egreedy)
-    loss = DQNLoss(actor, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn)
-    loss.make_value_estimator(gamma=t.gamma)
-    if t.target_update == "hard":
-        target = HardUpdate(loss, value_network_update_interval=t.target_update_interval)
-    else:
-        target = SoftUpdate(loss, tau=t.soft_update_tau)
-    optimizer = torch.optim.Adam(loss.parameters(), lr=t.lr)
-    buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
-    multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
+    learner, state = Learner(cfg), TrainState()
+    restore(cfg, run_dir, learner, state)
+    if state.frames >= t.frames:
+        print(f"already trained for {state.frames} frames (train.frames={t.frames})")
+    checkpoints = run_dir / "checkpoints"
+    eval_env, eval_seeds = make_env(env_cfg), [cfg.eval_seed + i for i in range(t.eval_episodes)]
+    logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
 
-    frames, updates, wall, best = 0, 0, 0.0, {"success_rate": -1.0, "frames": 0}
-    eval_metrics, evaluated_at = {}, None  # the last evaluation and its frame count
-    resume = resolve_resume(cfg, run_dir)
-    if resume is not None:
-        state = load_checkpoint(resume, "dqn")
-        if not cfg.resume:
-            check_same_run(cfg, OmegaConf.to_container(stored_config(state)), resume)
-        missing = [key for key in ("optimizer", "egreedy", "torch_rng") if key not in state]
-        if missing:
-            raise CheckpointError(f"checkpoint {resume} cannot be resumed: it holds no {', '.join(missing)} "
-                                  "(an exported agent keeps only the networks)")  # fmt: skip
-        load_state(loss, state["loss"], "network and target network", resume)
-        load_state(optimizer, state["optimizer"], "optimiser", resume)
-        load_state(egreedy, state["egreedy"], "exploration state", resume)
-        frames, updates, wall = state["frames"], state["updates"], state["wall_time_s"]
-        best = state.get("best", best)
-        if state.get("evaluated_at") == frames:  # killed after the final checkpoint: no second evaluation
-            eval_metrics, evaluated_at = state["eval"], frames
-        torch.set_rng_state(state["torch_rng"])
-        trim_csv_scalars(run_dir / "logs", frames)  # drop what a killed run logged after its checkpoint,
-        if evaluated_at != frames:  # and an evaluation at the checkpoint's frames that the checkpoint missed
-            trim_csv_scalars(run_dir / "logs", frames - 1, names=EVAL_SCALARS)
-        print(f"resuming from {resume} at {frames} frames")
-        source = Path(resume)
-        source_best = source.parent / "best.pt" if source.is_file() else source / "checkpoints" / "best.pt"
-        own_best = run_dir / "checkpoints" / "best.pt"
-        if source_best.is_file() and not own_best.is_file():
-            copy_atomic(source_best, own_best)
-    if frames >= t.frames:
-        print(f"already trained for {frames} frames (train.frames={t.frames})")
+    def evaluate() -> None:
+        periodic_evaluation(eval_env, learner, eval_seeds, state, logger,
+                            lambda: save_run(checkpoints / "best.pt", learner, state, cfg))  # fmt: skip
 
-    eval_env = make_env(env_cfg)
-    eval_seeds = [cfg.eval_seed + i for i in range(t.eval_episodes)]
-    logger = make_logger(cfg, run_dir)
-
-    def checkpoint(name: str = "dqn.pt") -> None:
-        save_checkpoint(run_dir / "checkpoints" / name, {
-            "kind": "dqn", "loss": loss.state_dict(), "optimizer": optimizer.state_dict(),
-            "egreedy": egreedy.state_dict(), "frames": frames, "updates": updates, "wall_time_s": wall,
-            "best": best, "eval": eval_metrics, "evaluated_at": evaluated_at, "torch_rng": torch.get_rng_state(),
-            "config": OmegaConf.to_container(cfg, resolve=True),
-        })  # fmt: skip
-
-    def evaluate() -> dict:
-        """Greedy trials on the fixed evaluation seeds; the best agent so far is kept as best.pt."""
-        with torch.no_grad():
-            metrics = summarize(run_trials(eval_env, actor, eval_seeds))
-        for name in EVAL_SCALARS:
-            logger.log_scalar(name, metrics[name.removeprefix("eval_")], step=frames)
-        if metrics["success_rate"] > best["success_rate"]:
-            best.update(success_rate=metrics["success_rate"], frames=frames, wall_time_s=wall)
-            checkpoint("best.pt")
-        return metrics
-
-    remaining = t.frames - frames
     collector = None
-    if remaining > 0:
+    if t.frames > state.frames:
         # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
-        seeds = [{"seed": cfg.seed + frames + i} for i in range(t.num_workers)]
+        seeds = [{"seed": cfg.seed + state.frames + i} for i in range(t.num_workers)]
         env_fn = partial(make_training_env, env_cfg, t.torch_threads)
-        ray_cfg = OmegaConf.to_container(t.ray, resolve=True)
-        collector = make_collector(t.collector, env_fn, explore, seeds, t.frames_per_batch, remaining, ray_cfg)
+        collector = make_collector(t.collector, env_fn, learner.explore, seeds, t.frames_per_batch,
+                                   t.frames - state.frames, OmegaConf.to_container(t.ray, resolve=True))  # fmt: skip
 
-    recent_success, recent_return = [], []
-    progress = tqdm(total=t.frames, initial=frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
-    next_eval = (frames // t.eval_every_frames + 1) * t.eval_every_frames
-    next_checkpoint = (frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
-    started = time.perf_counter() - wall
+    recent_success, recent_return = deque(maxlen=100), deque(maxlen=100)  # of the last episodes
+    progress = tqdm(total=t.frames, initial=state.frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
+    next_eval = (state.frames // t.eval_every_frames + 1) * t.eval_every_frames
+    next_checkpoint = (state.frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
+    started = time.perf_counter() - state.wall_time_s
     timing = {"wait_s": 0.0, "update_s": 0.0}  # waiting for batches; optimiser steps (the rest: bookkeeping)
     mark = time.perf_counter()
     try:
         for batch in collect(collector) if collector is not None else []:
             timing["wait_s"] += time.perf_counter() - mark
-            for stream in split_streams(batch.select(*STORED_KEYS, *[("next", k) for k in STORED_NEXT_KEYS], TRAJ_KEY)):
-                ready = multistep(stream)
-                if ready is not None:
-                    buffer.extend(ready.exclude("collector", *MULTISTEP_EXTRAS))
+            learner.store(batch)
             batch = batch.reshape(-1)
-            frames += batch.numel()
-            egreedy.step(batch.numel())
+            state.frames += batch.numel()
+            learner.egreedy.step(batch.numel())
             done = batch["next", "done"].squeeze(-1)
-            recent_success = (recent_success + batch["next", "success"][done].squeeze(-1).tolist())[-100:]
-            recent_return = (recent_return + batch["next", "episode_reward"][done].squeeze(-1).tolist())[-100:]
-
-            if len(buffer) >= t.learning_starts:
+            recent_success.extend(batch["next", "success"][done].squeeze(-1).tolist())
+            recent_return.extend(batch["next", "episode_reward"][done].squeeze(-1).tolist())
+            if len(learner.buffer) >= t.learning_starts:
                 update_start = time.perf_counter()
-                for _ in range(t.updates_per_batch):
-                    loss_td = loss(buffer.sample())
-                    optimizer.zero_grad()
-                    loss_td["loss"].backward()
-                    torch.nn.utils.clip_grad_norm_(loss.parameters(), t.grad_clip)
-                    optimizer.step()
-                    target.step()
-                    updates += 1
+                logger.log_scalar("train_loss", learner.update(t.updates_per_batch), step=state.frames)
+                state.updates += t.updates_per_batch
                 timing["update_s"] += time.perf_counter() - update_start
-                logger.log_scalar("train_loss", loss_td["loss"].item(), step=frames)
             sync_weights(collector)
 
-            wall = time.perf_counter() - started
+            state.wall_time_s = time.perf_counter() - started
             if recent_success and done.any():
-                logger.log_scalar("train_success_rate", float(np.mean(recent_success)), step=frames)
-                logger.log_scalar("train_episode_return", float(np.mean(recent_return)), step=frames)
-            logger.log_scalar("epsilon", egreedy.eps.item(), step=frames)
-            if frames >= next_eval:
-                eval_metrics = evaluate()
-                evaluated_at = frames
+                logger.log_scalar("train_success_rate", float(np.mean(recent_success)), step=state.frames)
+                logger.log_scalar("train_episode_return", float(np.mean(recent_return)), step=state.frames)
+            logger.log_scalar("epsilon", learner.egreedy.eps.item(), step=state.frames)
+            if state.frames >= next_eval:
+                evaluate()
                 next_eval += t.eval_every_frames
-            if frames >= next_checkpoint:
-                checkpoint()
+            if state.frames >= next_checkpoint:
+                save_run(checkpoints / "dqn.pt", learner, state, cfg)
                 next_checkpoint += t.checkpoint_every_frames
-            if t.max_minutes is not None and wall >= 60 * t.max_minutes:
-                print(f"train.max_minutes ({t.max_minutes}) reached at {frames} frames")
+            if t.max_minutes is not None and state.wall_time_s >= 60 * t.max_minutes:
+                print(f"train.max_minutes ({t.max_minutes}) reached at {state.frames} frames")
                 break
             progress.update(batch.numel())
             progress.set_postfix(
-                eps=f"{egreedy.eps.item():.2f}",
+                eps=f"{learner.egreedy.eps.item():.2f}",
                 success=f"{np.mean(recent_success):.2f}" if recent_success else "-",
-                eval=f"{eval_metrics.get('success_rate', float('nan')):.2f}",
-                fps=f"{frames / max(wall, 1e-9):.0f}",
+                eval=f"{state.eval.get('success_rate', float('nan')):.2f}",
+                fps=f"{state.frames / max(state.wall_time_s, 1e-9):.0f}",
             )
             mark = time.perf_counter()
     except CollectorError as err:
-        checkpoint()
-        raise CollectorError(f"{err} -- training stopped at {frames} frames with a checkpoint in {run_dir}; "
+        save_run(checkpoints / "dqn.pt", learner, state, cfg)
+        raise CollectorError(f"{err} -- training stopped at {state.frames} frames with a checkpoint in {run_dir}; "
                              f"re-run with hydra.run.dir={run_dir} to continue") from err  # fmt: skip
     finally:
         progress.close()
         if collector is not None:
             collector.shutdown()
-    if evaluated_at != frames:
-        eval_metrics, evaluated_at = evaluate(), frames
-    checkpoint()
+    if state.evaluated_at != state.frames:
+        evaluate()
+    save_run(checkpoints / "dqn.pt", learner, state, cfg)
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
-    summary = {"frames": frames, "updates": updates, "wall_time_s": wall, "eval": eval_metrics, "best": best,
+    summary = {"frames": state.frames, "updates": state.updates, "wall_time_s": state.wall_time_s,
+               "eval": state.eval, "best": state.best,
                "timing_since_start": timing,  # of this process: a resumed run counts from the resume
-               "checkpoint": str(run_dir / "checkpoints" / "dqn.pt"),
-               "best_checkpoint": str(run_dir / "checkpoints" / "best.pt")}  # fmt: skip
+               "checkpoint": str(checkpoints / "dqn.pt"), "best_checkpoint": str(checkpoints / "best.pt")}  # fmt: skip
     write_text_atomic(run_dir / "train.json", json.dumps(summary, indent=2))
     return summary
 
