@@ -20,4 +20,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [resume]
+        exclude_keys: [resume, train.collector]  # how a run collects, not what it learns: not in the folder name
