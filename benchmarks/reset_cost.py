@@ -57,8 +57,8 @@ def field_ms(core: HomeNavCore, resets: int) -> float:
     times = []
     for _ in range(resets):
         core.reset()
-        episode, radius = core.episode, core.config.robot_radius
-        geodesic = GeodesicDistance(episode.world.footprints, episode.world.layout.bounds, radius)
+        episode, home = core.episode, core.episode.world.clearance_map  # the clearance grid with the clutter
+        geodesic = GeodesicDistance.from_clearance(home.values, home.xs, home.ys, core.config.robot_radius)
         start = time.perf_counter()
         geodesic.field(episode.subgoals[0], core.config.subgoal_radius)
         times.append(time.perf_counter() - start)

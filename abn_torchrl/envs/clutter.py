@@ -151,7 +151,7 @@ class ClutterPlacer:
             return False
         return not any(rects_overlap(item.rect, other) for other in [*obstacles, *(p.rect for p in placed)])
 
-    def _true_clearance(self, clearance: ClearanceMap, items) -> np.ndarray:
+    def true_clearance(self, clearance: ClearanceMap, items) -> np.ndarray:
         """The clearance grid of the true map: ``clearance`` (the home) with the clutter ``items`` added;
         only the cells within reach of an item are recomputed."""
         values = clearance.values.copy()
@@ -165,7 +165,7 @@ class ClutterPlacer:
 
     def _goal_reachable(self, clearance: ClearanceMap, items: list[Furniture], start, goal) -> bool:
         """Whether start and goal lie in one connected region of the grid where the robot fits."""
-        values = self._true_clearance(clearance, items)
+        values = self.true_clearance(clearance, items)
         labels, _ = ndimage.label(values >= self.robot_radius + self.config.reach_margin_m)
         start_label = labels[_cell(clearance, start)]
         return start_label != 0 and start_label == labels[_cell(clearance, goal)]
@@ -173,7 +173,7 @@ class ClutterPlacer:
     def subgoal_reach(self, clearance: ClearanceMap, items: tuple[Furniture, ...], subgoals: np.ndarray) -> np.ndarray:
         """Per sub-goal, how far the nearest point where the robot fits is (0 where it fits on the
         sub-goal itself): a sub-goal inside or beside an item is reached from that far."""
-        free = self._true_clearance(clearance, items) >= self.robot_radius
+        free = self.true_clearance(clearance, items) >= self.robot_radius
         reach = np.zeros(len(subgoals))
         search = max((math.hypot(item.size[0], item.size[1]) / 2 for item in items), default=0.0) + self.robot_radius
         for i, point in enumerate(subgoals):

@@ -260,8 +260,11 @@ class HomeNavCore:
             window_m=2 * cfg.subgoal_spacing, reach=self.episode.subgoal_reach,
         )  # fmt: skip
         self._geodesic, self._geodesic_fields = None, {}
-        if cfg.rewards.progress == "geodesic":
-            self._geodesic = GeodesicDistance(self._world.footprints, self._world.layout.bounds, cfg.robot_radius)
+        if cfg.rewards.progress == "geodesic":  # the home's clearance grid (computed once per home) plus the clutter
+            home = world.clearance_map
+            clutter = self._world.layout.clutter
+            values = self.sampler.clutter.true_clearance(home, clutter) if clutter else home.values
+            self._geodesic = GeodesicDistance.from_clearance(values, home.xs, home.ys, cfg.robot_radius)
         self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)
@@ -302,6 +305,11 @@ class HomeNavCore:
         terminated = collision or success
         truncated = not terminated and self._steps >= cfg.max_steps
         return self._output(collision, success, reward, terminated, truncated)
+
+    @property
+    def geodesic(self) -> GeodesicDistance | None:
+        """The episode's geodesic grid on the true map (``rewards.progress="geodesic"``), else None."""
+        return self._geodesic
 
     @property
     def subgoal_index(self) -> int:

@@ -9,40 +9,34 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from abn_torchrl.scene.geometry import Footprints
-
 _NEIGHBOURS = ((0, 1), (1, 0), (1, 1), (1, -1))  # each undirected 8-neighbour edge once
 
 
 class GeodesicDistance:
-    """Shortest-path lengths for the robot's centre through the cells of a grid where it fits.
+    """Shortest-path lengths for the robot's centre through the free cells of a grid.
 
-    The grid's cell centres are ``resolution`` apart over ``bounds``; a cell is free where the
-    obstacles' clearance is at least ``robot_radius``; neighbours (8-connected) are joined by their
-    centre distance. :meth:`field` gives every cell's distance to a target disc, :meth:`at` reads
-    one at a point.
-
-    Args:
-        footprints: the obstacles (walls, furniture and clutter).
-        bounds: (xmin, xmax, ymin, ymax).
-        robot_radius: the clearance the robot's centre needs.
-        resolution: cell size in metres.
+    ``free`` (rows along ``ys``, columns along ``xs``, cell centres evenly spaced) marks where the
+    robot's centre fits; neighbours (8-connected) are joined by their centre distance.
+    :meth:`field` gives every cell's distance to a target disc, :meth:`at` reads one at a point.
     """
 
-    def __init__(
-        self, footprints: Footprints, bounds: tuple[float, float, float, float], robot_radius: float,
-        resolution: float = 0.05,
-    ) -> None:  # fmt: skip
-        xmin, xmax, ymin, ymax = bounds
-        self.origin, self.resolution = np.array([xmin, ymin]), resolution
-        self.xs = np.arange(xmin + resolution / 2, xmax, resolution)
-        self.ys = np.arange(ymin + resolution / 2, ymax, resolution)
-        grid = np.stack(np.meshgrid(self.xs, self.ys, indexing="xy"), axis=-1)
-        self.free = (footprints.clearance(grid.reshape(-1, 2)) >= robot_radius).reshape(grid.shape[:2])
+    def __init__(self, free: np.ndarray, xs: np.ndarray, ys: np.ndarray) -> None:
+        self.xs, self.ys, self.free = np.asarray(xs), np.asarray(ys), np.asarray(free, dtype=bool)
+        self.resolution = float(self.xs[1] - self.xs[0])
+        self.origin = np.array([self.xs[0], self.ys[0]]) - self.resolution / 2
         self.node = np.full(self.free.shape, -1)
         self.node[self.free] = np.arange(int(self.free.sum()))
+        grid = np.stack(np.meshgrid(self.xs, self.ys, indexing="xy"), axis=-1)
         self.centres = grid[self.free]
         self.graph = self._graph()
+
+    @classmethod
+    def from_clearance(
+        cls, values: np.ndarray, xs: np.ndarray, ys: np.ndarray, robot_radius: float, stride: int = 2
+    ) -> GeodesicDistance:
+        """From a clearance grid (a ``ClearanceMap``'s ``values``, ``xs``, ``ys``), every ``stride``-th
+        cell: free where the clearance is at least ``robot_radius``."""
+        return cls(values[::stride, ::stride] >= robot_radius, xs[::stride], ys[::stride])
 
     def _graph(self) -> coo_matrix:
         rows, cols, weights = [], [], []
