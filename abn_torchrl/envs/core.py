@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer
-from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
+from abn_torchrl.envs.episodes import Episode, EpisodeError, EpisodeSampler, World
 from abn_torchrl.envs.geodesic import GeodesicDistance
 from abn_torchrl.envs.progress import PathProgress
 from abn_torchrl.planning import PlannerConfig
@@ -22,6 +22,7 @@ from abn_torchrl.scene.renderer import SENSORS, CameraConfig, HomeRenderer
 FORWARD, TURN_LEFT, TURN_RIGHT = 0, 1, 2
 ACTION_NAMES = ("forward", "turn_left", "turn_right")
 PROGRESS_MEASURES = ("euclidean", "geodesic")
+HOME_DRAWS = 10  # homes drawn per reset before the sampler's error stands (a rare RRT* miss in a pool home)
 
 
 @dataclass(frozen=True)
@@ -249,8 +250,14 @@ class HomeNavCore:
 
     def reset(self) -> dict[str, np.ndarray]:
         """Draw the next episode from the stream and return its first observation."""
-        world, plan_world = self._new_worlds()
-        self.episode = self.sampler.sample(world, self._rng, plan_world)
+        for draw in range(HOME_DRAWS):  # with several homes, one that yields no episode is passed over
+            world, plan_world = self._new_worlds()
+            try:
+                self.episode = self.sampler.sample(world, self._rng, plan_world)
+                break
+            except EpisodeError:
+                if len(self.layouts) == 1 or draw == HOME_DRAWS - 1:
+                    raise
         self._world = self.episode.world
         self.renderer.load(self._world.layout)
         self._pose = np.array(self.episode.start, dtype=np.float64)

@@ -15,6 +15,10 @@ from abn_torchrl.scene.geometry import ClearanceMap, Footprints
 from abn_torchrl.scene.layout import Furniture, Layout, items_footprints
 
 
+class EpisodeError(RuntimeError):
+    """No episode could be drawn in a home within the sampler's tries."""
+
+
 class World:
     """A layout with its collision footprints (for the robot's height) and clearance grid."""
 
@@ -115,7 +119,7 @@ class EpisodeSampler:
             else:
                 reach = np.zeros(len(subgoals))
             return Episode(world, tuple(map(float, start)), tuple(map(float, goal)), path, subgoals, reach)
-        raise RuntimeError(
+        raise EpisodeError(
             f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "
             f"(robot radius {self.robot_radius} m + margin {self.planning_margin} m); last errors: {failures[-3:]}"
         )
@@ -132,7 +136,7 @@ class EpisodeSampler:
                 continue
             if world.clearance(np.array([x, y]))[0] >= self.inflation:
                 return x, y
-        raise RuntimeError(
+        raise EpisodeError(
             f"layout {world.layout.name!r}: found no free point with clearance {self.inflation:.2f} m"
             + (f" at least {self.min_goal_distance} m from the start" if away_from else "")
         )

@@ -12,6 +12,7 @@ from tensordict import TensorDict
 from torchrl.envs import check_env_specs
 
 from abn_torchrl.envs import HomeNavEnv, follow_episode
+from abn_torchrl.envs.episodes import EpisodeError
 from abn_torchrl.scene import LayoutError, available_layouts
 
 HOMES = [name for name in available_layouts() if name != "empty_room"]
@@ -227,3 +228,22 @@ def test_start_inside_furniture_is_rejected(tmp_path):
 def test_start_too_close_for_the_robot_is_rejected(tmp_path):
     with pytest.raises(ValueError, match="start .* robot needs"):
         HomeNavEnv(fixed_room(tmp_path, start=(0.15, 2.5, 0.0), goal=(4.0, 2.5)))
+
+
+def test_a_home_that_yields_no_episode_is_passed_over_in_a_pool_and_an_error_alone(tmp_path):
+    """Start and goal on either side of a wall without a door: never plannable."""
+    sealed = tmp_path / "sealed.yaml"
+    sealed.write_text(yaml.safe_dump({
+        "name": "sealed", "size": [5.0, 3.0], "start": [1.0, 1.5, 0.0], "goal": [4.0, 1.5],
+        "walls": [{"start": [2.5, 0.0], "end": [2.5, 3.0], "thickness": 0.1}],
+    }))  # fmt: skip
+    small = {"sensors": (), "image_size": 16, "planner_iterations": 200, "planner_min_iterations": 50}
+    pool = HomeNavEnv([str(sealed), "empty_room"], seed=0, **small)
+    layouts = set()
+    for seed in range(6):
+        pool.set_seed(seed)
+        pool.reset()
+        layouts.add(pool.episode.world.layout.name)
+    assert layouts == {"empty_room"}
+    with pytest.raises(EpisodeError, match="sealed"):
+        HomeNavEnv(str(sealed), seed=0, **small).reset()
