@@ -92,7 +92,7 @@ def column_env(env: Mapping | DictConfig, column: str, homes: Mapping, real_prox
 
 def evaluate_policy(
     agent: str,
-    policy: Callable | None,
+    policy: Callable | str,
     env_cfg: DictConfig,
     column: str,
     trials: int,

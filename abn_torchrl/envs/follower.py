@@ -64,6 +64,7 @@ class OracleFollower:
         self.nav = base_env(env)
         self.tolerance = math.radians(tolerance_deg)
         self.reach = reach_m
+        self._fallback = SubgoalFollower(tolerance_deg)
         self._episode: Episode | None = None
         self._waypoints: np.ndarray | None = None
         self._target = 1
@@ -74,7 +75,7 @@ class OracleFollower:
             self._episode, self._target = episode, 1
             self._waypoints = true_map_path(episode, self.nav.config.robot_radius)
         if self._waypoints is None:
-            return SubgoalFollower(math.degrees(self.tolerance))(tensordict)
+            return self._fallback(tensordict)
         x, y, yaw = tensordict.get("pose").tolist()
         while self._target < len(self._waypoints) - 1 and math.dist((x, y), self._waypoints[self._target]) < self.reach:
             self._target += 1
@@ -96,4 +97,4 @@ def baseline_policy(name: str, env: EnvBase):
 
 def follow_episode(env, seed: int) -> TensorDictBase:
     """Drive the follower (tolerance: half the turn angle) through the episode seeded ``seed``."""
-    return rollout_episode(env, SubgoalFollower(base_env(env).config.turn_deg / 2), seed)
+    return rollout_episode(env, baseline_policy("follower", env), seed)
