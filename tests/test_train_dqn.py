@@ -47,6 +47,7 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
     [
         (["env.input=blind"], 1, 2),
         (["env.previous_action=true"], 3, 5),
+        (["env.previous_action=4"], 3, 14),
         (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
     ],
 )

@@ -50,12 +50,18 @@ def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig
             load_homes(name)
         except LayoutError as err:
             raise ConfigError(f"env.layout: {err}") from None
-    if not isinstance(transform.get("previous_action", False), bool):
-        raise ConfigError(f"env.previous_action must be true or false, got {transform['previous_action']!r}")
+    previous = transform.get("previous_action", False)
+    if not isinstance(previous, int) or previous < 0:
+        raise ConfigError(f"env.previous_action must be false, true or a number of past actions, got {previous!r}")
     for key in ("subgoal_max_distance", "max_depth"):
         if key in transform and not transform[key] > 0:
             raise ConfigError(f"env.{key} must be positive, got {transform[key]!r}")
     return config, transform
+
+
+def action_history(transform: Mapping[str, Any]) -> int:
+    """How many past actions join the sub-goal vector, from the ``env.previous_action`` option (true: 1)."""
+    return int(transform.get("previous_action", False))
 
 
 def make_env(
@@ -76,9 +82,10 @@ def make_env(
             options["sensors"] = tuple(dict.fromkeys("rgb" if name == "semantic" else name for name in config.sensors))
             steps.append(SegNetSegmentation(segnet))
         steps.append(SegmentationToImage(transform.get("semantic_encoding", "onehot")))
-    previous = "previous_action" if transform.get("previous_action", False) else None
+    history = action_history(transform)
+    previous = "previous_action" if history else None
     if previous:
-        steps.append(PreviousAction(out_key=previous))
+        steps.append(PreviousAction(out_key=previous, history=history))
     steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), previous_action_key=previous))
     max_depth = transform.get("max_depth", 5.0)
     steps.append(SelectInput(transform["input"], max_depth=max_depth, image_size=config.image_size))

@@ -4,7 +4,7 @@ semantic_encoding: onehot    # onehot | color: how class ids become a 3-channel 
 subgoal_max_distance: 2.0    # sub-goal distance mapped to 1 by the sub-goal encoding
 max_depth: 5.0               # depth mapped to 1 in the depth input
 extra_sensors: []            # more cameras to render beside the input one (e.g. [rgb] for videos)
-previous_action: false       # true: the one-hot of the last action joins the sub-goal vector (a one-step memory)
+previous_action: false       # true (or K): the one-hot of the last action (of the last K, newest first) joins the sub-goal vector
 layout: [procedural, living_room, living_dining, bedroom_corridor]  # scene names in conf/scene/ or YAML paths, one drawn
                              # per episode (a generator, e.g. procedural, stands for its pool of homes)
 appearance: sim              # sim (training look) | real (held-out look)
