@@ -30,6 +30,17 @@ def render_without_clutter(core: HomeNavCore, indices: Iterable[int] | None = No
         return core.renderer.render(core.pose, core.config.sensors, np.random.default_rng(0))
 
 
+def counterfactual_observation(
+    env: EnvBase, tensordict: TensorDictBase, indices: Iterable[int] | None = None
+) -> TensorDictBase:
+    """The observation ``tensordict`` (of ``env``'s current state) re-rendered without the clutter
+    items ``indices`` (all by default), through ``env``'s own transforms."""
+    counterfactual = tensordict.exclude("action").clone()
+    for key, value in render_without_clutter(base_env(env).core, indices).items():
+        counterfactual.set(key, torch.from_numpy(value))
+    return env.transform(counterfactual) if isinstance(env, TransformedEnv) else counterfactual
+
+
 class CameraReliance:
     """Wraps a greedy policy; on every state with clutter in view nearer than ``max_distance_m``
     (at least ``min_pixels`` of it), also asks the policy about the same pose rendered without the
@@ -56,12 +67,7 @@ class CameraReliance:
         tensordict = self.policy(tensordict)
         core = base_env(self.env).core
         if sum(int(mask.sum()) for mask in clutter_masks(core, self.max_distance)) >= self.min_pixels:
-            counterfactual = tensordict.exclude("action").clone()
-            for key, value in render_without_clutter(core).items():
-                counterfactual.set(key, torch.from_numpy(value))
-            if isinstance(self.env, TransformedEnv):
-                counterfactual = self.env.transform(counterfactual)
-            action = self.policy(counterfactual)["action"]
+            action = self.policy(counterfactual_observation(self.env, tensordict))["action"]
             self.records.append(bool((action != tensordict["action"]).any()))
         return tensordict
 

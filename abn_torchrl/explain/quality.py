@@ -25,6 +25,7 @@ from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
+from abn_torchrl.explain.ground_truth import DecisiveStates, collect_decisive_states, score_methods
 from abn_torchrl.explain.metrics import MODES, auc, causal_curve
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
 from abn_torchrl.explain.saliency import METHODS, make_saliency
@@ -35,6 +36,8 @@ from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
 REFERENCE = "attention"
 TARGET_BASELINES = ("visual_backprop", "random")
+GROUND_TRUTH_BASELINES = ("random", "visual_backprop", "grad_cam")
+GROUND_TRUTH_SEED_OFFSET = 200_000  # the decisive states' episodes: after the study's states, before the sanity check's
 CHUNK = 64
 
 
@@ -54,6 +57,15 @@ def validate_settings(cfg: DictConfig) -> None:
             raise ConfigError(f"explain.{key} must be positive, got {e[key]!r}")
     if not 0 <= e.epsilon <= 1:
         raise ConfigError(f"explain.epsilon must be in [0, 1], got {e.epsilon}")
+    g = e.ground_truth
+    for key in ("states", "min_pixels", "max_per_episode", "max_episodes"):
+        require_positive_int(g[key], f"explain.ground_truth.{key}")
+    if g.states < 2:
+        raise ConfigError("explain.ground_truth.states must be at least 2 (the intervals resample states)")
+    if isinstance(g.dilation, bool) or not isinstance(g.dilation, int) or g.dilation < 0:
+        raise ConfigError(f"explain.ground_truth.dilation must be a number of pixels >= 0, got {g.dilation!r}")
+    if not g.max_distance_m > 0:
+        raise ConfigError(f"explain.ground_truth.max_distance_m must be positive, got {g.max_distance_m!r}")
     s = e.sanity
     for key in ("states", "epochs"):
         require_positive_int(s[key], f"explain.sanity.{key}")
@@ -119,6 +131,53 @@ def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch
             curves = causal_curve(score, images, maps, mode, e.step, seed=cfg.seed)
             results[name][mode] = {"auc": auc(curves).numpy(), "mean_curve": curves.mean(0).numpy()}
     return results
+
+
+def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, cfg: DictConfig
+                        ) -> tuple[DecisiveStates, dict[str, torch.Tensor], dict]:  # fmt: skip
+    """The decisive-obstacle states of one DQN, every method's maps on them, and their scores: the
+    pointing game and mass ratio (:func:`~abn_torchrl.explain.ground_truth.score_methods`), and the
+    deletion AUC by DQN probability with the counterfactual render as substrate (pixels are moved to
+    the same pose without the item: a deletion that stays in the input distribution)."""
+    e, g = cfg.explain, cfg.explain.ground_truth
+    truth = collect_decisive_states(dqn, env_cfg, g.states, cfg.seed + GROUND_TRUTH_SEED_OFFSET, epsilon=e.epsilon,
+                                    max_distance_m=g.max_distance_m, min_pixels=g.min_pixels,
+                                    max_per_episode=g.max_per_episode, max_episodes=g.max_episodes)  # fmt: skip
+    counts = {"rows": len(truth), "episodes": len(np.unique(truth.episodes)), "visited": truth.visited,
+              "with_clutter_in_view": truth.candidates, "decisive": truth.decisive,
+              "decisive_share": truth.decisive_share}  # fmt: skip
+    if len(truth) < 2:  # nothing to score: the agent's action does not depend on the clutter it sees
+        return truth, {}, {"counts": counts, "methods": {}, "target": {}}
+    maps = {}
+    for name in tqdm(e.methods, desc="ground truth: maps", unit="method"):
+        method = make_saliency(name, dqn, branch, **method_options(e, cfg.seed))
+        maps[name] = saliency_maps(method, truth.images, truth.subgoals)[0]
+    scores = score_methods(maps, truth, REFERENCE, dilation=g.dilation, n_boot=e.bootstrap)
+    score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), truth.images, truth.subgoals, e.temperature)
+    for k, (name, method_maps) in enumerate(maps.items()):
+        curves = causal_curve(score, truth.images, method_maps, "deletion", e.step, substrate=truth.without_item,
+                              seed=cfg.seed)  # fmt: skip
+        aucs = auc(curves)[:, SCORES.index("dqn_probability")].numpy()
+        scores[name]["deletion_to_counterfactual"] = bootstrap_mean(aucs, n_boot=e.bootstrap, seed=k,
+                                                                    clusters=truth.episodes)  # fmt: skip
+        scores[name]["deletion_auc_per_state"] = aucs
+    reference = scores[REFERENCE].pop("deletion_auc_per_state")
+    for name in maps:
+        if name != REFERENCE:
+            scores[name]["paired_with_" + REFERENCE]["deletion_to_counterfactual"] = paired_comparison(
+                reference, scores[name].pop("deletion_auc_per_state"), n_boot=e.bootstrap, clusters=truth.episodes
+            )
+    return truth, maps, {"counts": counts, "methods": scores, "target": ground_truth_target(scores)}
+
+
+def ground_truth_target(scores: dict) -> dict:
+    """Per baseline: is attention's pointing-game hit rate above it with the 95 % intervals apart, and its
+    deletion AUC to the counterfactual (by DQN probability) below it with the intervals apart?"""
+    ours = scores[REFERENCE]
+    return {baseline: {"pointing_higher": ours["pointing"]["low"] > scores[baseline]["pointing"]["high"],
+                       "deletion_lower": ours["deletion_to_counterfactual"]["high"]
+                       < scores[baseline]["deletion_to_counterfactual"]["low"]}
+            for baseline in GROUND_TRUTH_BASELINES if baseline in scores}  # fmt: skip
 
 
 def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, images: torch.Tensor,
@@ -292,6 +351,40 @@ def auc_table(intervals: dict, paired: dict, by_run: dict, spread: dict, seconds
     return "\n".join(lines) + "\n"
 
 
+def ground_truth_table(ground_truth: dict) -> str:
+    def cell(x: dict, digits: int = 3) -> str:
+        return f"{x['mean']:.{digits}f} [{x['low']:.{digits}f}, {x['high']:.{digits}f}]"
+
+    def paired(x: dict) -> str:
+        p = "n/a" if x["wilcoxon_p"] is None else f"{x['wilcoxon_p']:.1e}"
+        return f"{x['mean_difference']:+.3f} [{x['low']:+.3f}, {x['high']:+.3f}], p={p}"
+
+    lines = ["## Ground truth: decisive clutter items (counterfactual renders)", "",
+             "A state is decisive when rendering the same pose without one clutter item changes the DQN's greedy "
+             "action; the item's pixels are then the cause. Pointing: the map's maximum on the item (dilated); mass "
+             "ratio: the map's share of mass on the item over the item's share of pixels (1 = even spread); deletion "
+             "to counterfactual: AUC of the DQN's probability of its action while pixels move to the render without "
+             "the item (lower is better). Intervals resample whole episodes; paired columns are attention minus the "
+             "method (Wilcoxon over episodes).", ""]  # fmt: skip
+    for run, r in ground_truth.items():
+        c = r["counts"]
+        lines += [f"### {run}: {c['rows']} decisive (state, item) rows from {c['episodes']} episodes; the item was "
+                  f"decisive in {c['decisive']} of {c['with_clutter_in_view']} states with clutter in view "
+                  f"({c['decisive_share']:.2f})", "",
+                  "| method | pointing | mass ratio | deletion to counterfactual | attention - method: pointing | "
+                  "attention - method: deletion |", "|---|---|---|---|---|---|"]  # fmt: skip
+        if not r["methods"]:
+            lines.append("| (no decisive states: the agent's action does not depend on the clutter it sees) "
+                         "| | | | | |")  # fmt: skip
+        for method, m in r["methods"].items():
+            versus = m.get("paired_with_" + REFERENCE)
+            extra = [paired(versus["pointing"]), paired(versus["deletion_to_counterfactual"])] if versus else ["", ""]
+            lines.append(f"| {method} | {cell(m['pointing'])} | {cell(m['mass_ratio'], 2)} | "
+                         f"{cell(m['deletion_to_counterfactual'])} | " + " | ".join(extra) + " |")  # fmt: skip
+        lines.append("")
+    return "\n".join(lines) + "\n"
+
+
 def sanity_table(sanity: dict) -> str:
     lines = ["## Sanity check: Spearman correlation of maps with those of a randomised model", "",
              "A faithful method loses the correlation (|rho| near 0) when the model it explains is randomised; "
@@ -313,7 +406,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
     """The explanation-quality study of ``cfg.runs`` into ``run_dir``; returns what ``explain.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
     e = cfg.explain
-    per_run, sanity, meta, episodes = {}, {}, {}, {}
+    per_run, sanity, meta, episodes, ground_truth = {}, {}, {}, {}, {}
     for name, run in cfg.runs.items():
         dqn, train_cfg = load_dqn_network(run.dqn)
         dqn.requires_grad_(False)
@@ -337,6 +430,13 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
             {t: r["spearman_mean"] for t, r in sanity[name]["tests"].items()},
             env_cfg["input"],
         )
+        truth, truth_maps, ground_truth[name] = ground_truth_of_run(dqn, branch, env_cfg, cfg)
+        if truth_maps:
+            shown = sweep_picks(torch.as_tensor(truth.episodes), e.examples)
+            save_saliency_grid(run_dir / name / "decisive_examples.png", truth.images[shown].numpy(),
+                               {m: maps[shown].numpy() for m, maps in truth_maps.items()},
+                               [ACTION_NAMES[a] for a in truth.actions[shown]], env_cfg["input"],
+                               outlines=truth.masks[shown].numpy())  # fmt: skip
         meta[name] = {"dqn": str(run.dqn), "branch": str(run.branch), "input": env_cfg["input"], "states": len(images),
                       "episodes": len(np.unique(episodes[name]))}  # fmt: skip
 
@@ -356,12 +456,12 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
     result = {
         "runs": meta, "scores": SCORES, "auc": intervals, "paired_with_attention": paired,
         "auc_per_run": by_run, "auc_across_runs": spread,
-        "target": target_check(intervals), "sanity": sanity, "seconds_per_map": seconds,
+        "target": target_check(intervals), "ground_truth": ground_truth, "sanity": sanity, "seconds_per_map": seconds,
         "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
                             for mode in MODES} for m in e.methods},
         "config": OmegaConf.to_container(cfg, resolve=True),
     }  # fmt: skip
     table = auc_table(intervals, paired, by_run, spread, seconds, episodes)
-    write_text_atomic(run_dir / "auc.md", table + "\n" + sanity_table(sanity))
+    write_text_atomic(run_dir / "auc.md", table + "\n" + ground_truth_table(ground_truth) + "\n" + sanity_table(sanity))
     write_text_atomic(run_dir / "explain.json", json.dumps(result, indent=2))
     return result

@@ -42,8 +42,9 @@ def save_causal_curves(filename: Path, curves: dict[str, np.ndarray], aucs: dict
 
 
 def save_saliency_grid(filename: Path, images: np.ndarray, maps: dict[str, np.ndarray], actions: list[str],
-                       input_type: str) -> None:  # fmt: skip
-    """One row per state: the input, then each method's map over it (each map scaled to its own max)."""
+                       input_type: str, outlines: np.ndarray | None = None) -> None:  # fmt: skip
+    """One row per state: the input, then each method's map over it (each map scaled to its own max);
+    ``outlines`` (N, H, W) bool, e.g. the decisive item, is drawn round on every panel."""
     rows, cols = len(images), 1 + len(maps)
     fig, axes = plt.subplots(rows, cols, figsize=(1.9 * cols, 1.9 * rows), dpi=120, squeeze=False)
     for r in range(rows):
@@ -54,11 +55,15 @@ def save_saliency_grid(filename: Path, images: np.ndarray, maps: dict[str, np.nd
             axes[r, c].imshow(overlay(rgb, method_maps[r], float(method_maps[r].max())))
             if r == 0:
                 axes[r, c].set_title(method, fontsize=8)
+        if outlines is not None:
+            for ax in axes[r]:
+                ax.contour(outlines[r].astype(float), levels=[0.5], colors="cyan", linewidths=0.9)
         axes[0, 0].set_title("input", fontsize=8)
         for ax in axes[r]:
             ax.set_xticks([])
             ax.set_yticks([])
-    fig.suptitle("Saliency maps of the DQN's chosen action (row label), per method", fontsize=10)
+    outlined = ", the decisive item outlined" if outlines is not None else ""
+    fig.suptitle(f"Saliency maps of the DQN's chosen action (row label), per method{outlined}", fontsize=10)
     _save(fig, filename)
 
 

@@ -17,3 +17,10 @@ sanity:
   frames: 5000             # states to retrain a branch on the DQN with a randomised trunk (at most 500 or a multiple of 500)
   epochs: 30               # with distill's optimiser settings
   milestones: [15, 22]     # lr / 10 at these epochs (increasing, below epochs)
+ground_truth:              # decisive clutter items: the same pose rendered without one item flips the greedy action
+  states: 500              # decisive (state, item) rows per DQN (fewer if max_episodes runs out first)
+  max_distance_m: 1.5      # an item is tested when at least min_pixels of it are nearer than this
+  min_pixels: 8
+  max_per_episode: 20      # rows per episode at most: a greedy loop in front of a box repeats one pose
+  max_episodes: 300
+  dilation: 2              # pointing game: the item's mask grown by this many pixels

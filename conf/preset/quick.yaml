@@ -19,6 +19,9 @@ explain:
   bootstrap: 1000
   smoothgrad_samples: 8
   ig_steps: 16
+  ground_truth:
+    states: 100
+    max_episodes: 60
   sanity:
     states: 100
     frames: 1000

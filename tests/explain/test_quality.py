@@ -17,7 +17,8 @@ from abn_torchrl.explain.saliency import METHODS
 SMALL = ["explain.states=40", "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
          "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=2",
-         "explain.sanity.milestones=[1]"]  # fmt: skip
+         "explain.sanity.milestones=[1]", "explain.ground_truth.states=12", "explain.ground_truth.max_episodes=6",
+         "explain.ground_truth.max_per_episode=4"]  # fmt: skip
 
 
 def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
@@ -55,7 +56,20 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
         spread = saved["auc_across_runs"][method]["deletion"]["dqn_probability"]
         assert spread["min"] <= spread["mean_of_runs"] <= spread["max"] and spread["runs"] == 2
         assert spread["mean_of_runs"] == pytest.approx(np.mean([x["mean"] for x in runs_means]))
+    for run in ("a", "b"):
+        truth = saved["ground_truth"][run]
+        counts = truth["counts"]
+        assert counts["decisive"] <= counts["with_clutter_in_view"] <= counts["visited"]
+        assert counts["rows"] <= min(12, 4 * counts["episodes"])
+        if counts["rows"] >= 2:
+            assert set(truth["methods"]) == set(METHODS)
+            for method, scores in truth["methods"].items():
+                assert 0 <= scores["pointing"]["low"] <= scores["pointing"]["high"] <= 1
+                assert 0 <= scores["deletion_to_counterfactual"]["mean"] <= 1
+                assert ("paired_with_attention" in scores) == (method != "attention")
+            assert (tmp_path / run / "decisive_examples.png").stat().st_size > 0
     table = (tmp_path / "auc.md").read_text()
+    assert "Ground truth: decisive clutter items" in table
     assert all(f"| {m} |" in table for m in METHODS) and "Wilcoxon" in table and "Sanity check" in table
     assert "episodes per run" in table and "across runs" in table and "mean abs rho" in table
     for png in ("deletion.png", "insertion.png", "a/examples.png", "a/sanity.png"):
@@ -104,6 +118,9 @@ BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", 
        ("explain.methods=[random]", "must include 'attention'"), ("explain.temperature=0", "explain.temperature"),
        ("explain.states=700", "explain.states"), ("explain.sanity.epochs=0", "explain.sanity.epochs"),
        ("explain.sanity.frames=700", "explain.sanity.frames"),
+       ("explain.ground_truth.states=1", "explain.ground_truth.states"),
+       ("explain.ground_truth.dilation=-1", "explain.ground_truth.dilation"),
+       ("explain.ground_truth.max_distance_m=0", "explain.ground_truth.max_distance_m"),
        ("explain.sanity.milestones=[22,15]", "explain.sanity.milestones"),
        ("explain.sanity.milestones=[15,30]", "explain.sanity.milestones"),
        ("explain.perturbation_blur_sigma=0", "explain.perturbation_blur_sigma"),

@@ -1,0 +1,92 @@
+"""Ground truth from counterfactual renders: decisive clutter items, the pointing game and the mass ratio."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+from torch import nn
+
+from abn_torchrl.explain.ground_truth import (
+    DecisiveStates,
+    collect_decisive_states,
+    mass_ratios,
+    pointing_hits,
+    score_methods,
+)
+from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
+
+ENV = {"input": "semantic", "layout": ["empty_room"], "image_size": 32, "max_steps": 40, "planner_min_iterations": 200,
+       "camera_fov_deg": 120.0, "clutter": {"min_count": 2, "max_count": 3, "blocking": 1}}  # fmt: skip
+FURNITURE = SEMANTIC_CLASSES.index("furniture")  # its one-hot channel (clutter is furniture)
+
+
+class CentreFurniture(nn.Module):
+    """Turns left while furniture covers the centre columns, else drives: its decision has a known cause."""
+
+    def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
+        centre = image[..., FURNITURE, :, 12:20].sum((-1, -2))
+        blocked = (centre > 0).float()
+        return torch.stack([1 - blocked, blocked, torch.zeros_like(blocked)], dim=-1)
+
+
+class Blind(nn.Module):
+    """Turns left on the spot whatever it sees."""
+
+    def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
+        return torch.tensor([0.0, 1.0, 0.0]).expand(*image.shape[:-3], 3)
+
+
+def test_a_decisive_item_is_what_the_decision_rests_on():
+    dqn = CentreFurniture()
+    states = collect_decisive_states(dqn, ENV, 6, seed=2000000, epsilon=0.0, max_per_episode=3, max_episodes=30)
+    assert len(states) == 6 and states.decisive <= states.candidates <= states.visited
+    assert 0 < states.decisive_share <= 1
+    assert all(n <= 3 for n in np.unique(states.episodes, return_counts=True)[1])
+    for image, subgoal, mask, action in zip(states.images, states.subgoals, states.masks, states.actions, strict=True):
+        assert action == 1 == int(dqn(image, subgoal).argmax())  # the greedy action, which the item caused
+        assert mask.any() and image[FURNITURE][mask].all()  # the item is on screen as furniture
+        erased = image.clone()
+        erased[FURNITURE][mask] = 0
+        # the item's pixels alone decide: with them gone no furniture is left in the centre columns
+        assert not erased[FURNITURE, :, 12:20].any()
+    assert all(int(dqn(image, s).argmax()) == 0 for image, s in zip(states.without_item, states.subgoals, strict=True))
+
+
+def test_an_agent_that_never_looks_has_no_decisive_states():
+    states = collect_decisive_states(Blind(), ENV, 4, seed=2000000, epsilon=0.0, max_distance_m=4.0, max_episodes=2)
+    assert len(states) == 0 and states.decisive == 0 < states.candidates and states.decisive_share == 0.0
+
+
+def test_pointing_and_mass_ratio_on_hand_made_maps():
+    masks = torch.zeros(3, 10, 10, dtype=torch.bool)
+    masks[:, 2:4, 2:4] = True  # 4 of 100 pixels
+    on_item = masks.float()
+    far = torch.zeros(3, 10, 10)
+    far[:, 9, 9] = 1.0
+    constant = torch.ones(3, 10, 10)
+    np.testing.assert_allclose(pointing_hits(on_item, masks, dilation=0), 1.0)
+    np.testing.assert_allclose(pointing_hits(far, masks, dilation=2), 0.0)
+    np.testing.assert_allclose(pointing_hits(constant, masks, dilation=0), 0.04)  # ties: the item's share
+    np.testing.assert_allclose(pointing_hits(constant, masks, dilation=2), 0.36)  # grown to 6 x 6
+    np.testing.assert_allclose(mass_ratios(on_item, masks), 25.0)
+    np.testing.assert_allclose(mass_ratios(far, masks), 0.0)
+    np.testing.assert_allclose(mass_ratios(constant, masks), 1.0)
+
+
+def test_scores_rank_a_map_on_the_item_above_random():
+    generator = torch.Generator().manual_seed(0)
+    n = 40
+    masks = torch.zeros(n, 16, 16, dtype=torch.bool)
+    for i in range(n):
+        r, c = torch.randint(0, 12, (2,), generator=generator)
+        masks[i, r : r + 4, c : c + 4] = True
+    images = torch.zeros(n, 3, 16, 16)
+    states = DecisiveStates(images, images, torch.zeros(n, 2), masks, torch.zeros(n), np.arange(n) // 4,
+                            visited=n, candidates=n, decisive=n)  # fmt: skip
+    maps = {"oracle": masks.float() + 0.01 * torch.rand(n, 16, 16, generator=generator),
+            "random": torch.rand(n, 16, 16, generator=generator)}  # fmt: skip
+    result = score_methods(maps, states, "oracle", n_boot=200)
+    assert result["oracle"]["pointing"]["mean"] == 1.0 and result["random"]["pointing"]["high"] < 0.5
+    assert result["random"]["mass_ratio"]["low"] < 1.0 < result["random"]["mass_ratio"]["high"] + 0.2
+    paired = result["random"]["paired_with_oracle"]["mass_ratio"]
+    assert paired["low"] > 0 and paired["wilcoxon_p"] < 0.01
