@@ -26,12 +26,14 @@ from abn_torchrl.config import ConfigError, require_choices, require_collected_f
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.ground_truth import DecisiveStates, collect_decisive_states, score_methods
-from abn_torchrl.explain.metrics import MODES, auc, causal_curve
+from abn_torchrl.explain.metrics import INSERTION_BLUR_SIGMA, auc, causal_curve
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
-from abn_torchrl.explain.saliency import METHODS, make_saliency
+from abn_torchrl.explain.saliency import METHODS, gaussian_blur, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
+from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
+from abn_torchrl.transforms.segmentation import SegmentationToImage
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
 REFERENCE = "attention"
@@ -39,6 +41,38 @@ TARGET_BASELINES = ("visual_backprop", "random")
 GROUND_TRUTH_BASELINES = ("random", "visual_backprop", "grad_cam")
 GROUND_TRUTH_SEED_OFFSET = 200_000  # the decisive states' episodes: after the study's states, before the sanity check's
 CHUNK = 64
+# causal curves: name -> (direction, substrate). "deletion" (to zeros) and "insertion" (from a blur) are
+# RISE's; deletion to a blur, and for semantic input to the floor class (which deletes obstacles), stay
+# in the input distribution, which zeros (no class at all) leave.
+CURVES = {"deletion": ("deletion", "zeros"), "insertion": ("insertion", "blur"),
+          "deletion_blur": ("deletion", "blur"), "deletion_floor": ("deletion", "floor")}  # fmt: skip
+
+
+def curve_substrates(images: torch.Tensor, env_cfg: dict | None) -> dict[str, tuple[str, torch.Tensor]]:
+    """The causal curves for these images (``deletion_floor`` only for semantic input): name -> (direction,
+    substrate images)."""
+    semantic = env_cfg is not None and env_cfg.get("input") == "semantic"
+    floor = None
+    if semantic:
+        ids = torch.full((len(images), *images.shape[-2:]), SEMANTIC_CLASSES.index("floor"), dtype=torch.uint8)
+        floor = SegmentationToImage(env_cfg.get("semantic_encoding", "onehot"))._apply_transform(ids)
+    substrates = {
+        "zeros": torch.zeros_like(images),
+        "blur": gaussian_blur(images, INSERTION_BLUR_SIGMA),
+        "floor": floor,
+    }
+    return {name: (direction, substrates[source]) for name, (direction, source) in CURVES.items()
+            if source != "floor" or semantic}  # fmt: skip
+
+
+def in_distribution_deletion(input_type: str) -> str:
+    """The deletion curve whose substrate stays in the input distribution."""
+    return "deletion_floor" if input_type == "semantic" else "deletion_blur"
+
+
+def curve_names(per_run: dict[str, dict]) -> list[str]:
+    """The causal curves the study computed (the same for every run and method)."""
+    return [name for name in CURVES if name in next(iter(per_run.values()))[REFERENCE]]
 
 
 def validate_settings(cfg: DictConfig) -> None:
@@ -118,17 +152,19 @@ def method_options(e: DictConfig, seed: int) -> dict:
 
 
 def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch.Tensor, subgoals: torch.Tensor,
-                        cfg: DictConfig) -> dict:  # fmt: skip
-    """Per method: all maps, seconds per map, and per mode the per-state AUCs (N, 4) and mean curve."""
+                        cfg: DictConfig, env_cfg: dict | None = None) -> dict:  # fmt: skip
+    """Per method: all maps, seconds per map, and per causal curve (:func:`curve_substrates` of the
+    run's ``env_cfg``) the per-state AUCs (N, 4) and mean curve."""
     e = cfg.explain
+    curves_to_run = curve_substrates(images, env_cfg)
     score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), images, subgoals, e.temperature)
     results = {}
     for name in tqdm(e.methods, desc="explain: deletion / insertion", unit="method"):
         method = make_saliency(name, dqn, branch, **method_options(e, cfg.seed))
         maps, seconds = saliency_maps(method, images, subgoals)
         results[name] = {"maps": maps, "seconds_per_map": seconds}
-        for mode in MODES:
-            curves = causal_curve(score, images, maps, mode, e.step, seed=cfg.seed)
+        for mode, (direction, substrate) in curves_to_run.items():
+            curves = causal_curve(score, images, maps, direction, e.step, substrate, seed=cfg.seed)
             results[name][mode] = {"auc": auc(curves).numpy(), "mean_curve": curves.mean(0).numpy()}
     return results
 
@@ -227,7 +263,8 @@ def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray],
     def pooled(method: str, mode: str) -> np.ndarray:
         return np.concatenate([r[method][mode]["auc"] for r in per_run.values()])
 
-    intervals = score_intervals({m: {mode: pooled(m, mode) for mode in MODES} for m in e.methods}, strata, clusters,
+    modes = curve_names(per_run)
+    intervals = score_intervals({m: {mode: pooled(m, mode) for mode in modes} for m in e.methods}, strata, clusters,
                                 e.bootstrap)  # fmt: skip
     paired = {}
     for method in e.methods:
@@ -235,7 +272,7 @@ def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray],
             paired[method] = {mode: {score: paired_comparison(pooled(REFERENCE, mode)[:, k],
                                                               pooled(method, mode)[:, k], strata, e.bootstrap, seed=k,
                                                               clusters=clusters)
-                                     for k, score in enumerate(SCORES)} for mode in MODES}  # fmt: skip
+                                     for k, score in enumerate(SCORES)} for mode in modes}  # fmt: skip
     return intervals, paired
 
 
@@ -260,13 +297,14 @@ def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray]
     """Per run: mean AUC with its own episode-bootstrap interval; per method, mode and score: the
     spread of the run means across runs (their mean, standard deviation, min and max)."""
     e = cfg.explain
-    by_run = {name: score_intervals({m: {mode: r[m][mode]["auc"] for mode in MODES} for m in e.methods}, None,
+    modes = curve_names(per_run)
+    by_run = {name: score_intervals({m: {mode: r[m][mode]["auc"] for mode in modes} for m in e.methods}, None,
                                     episodes[name], e.bootstrap)
               for name, r in per_run.items()}  # fmt: skip
     spread = {}
     for method in e.methods:
         spread[method] = {}
-        for mode in MODES:
+        for mode in modes:
             spread[method][mode] = {}
             for score in SCORES:
                 means = np.array([by_run[name][method][mode][score]["mean"] for name in per_run])
@@ -277,15 +315,17 @@ def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray]
     return by_run, spread
 
 
-def target_check(intervals: dict) -> dict:
-    """Per baseline and score: is the attention map's deletion AUC lower and its insertion AUC
-    higher, with non-overlapping 95 % intervals?"""
-    out = {}
+def target_check(intervals: dict, input_type: str) -> dict:
+    """Per baseline and score: is the attention map's deletion AUC lower (to zeros, and to the
+    in-distribution substrate) and its insertion AUC higher, with non-overlapping 95 % intervals?"""
+    out, in_distribution = {}, in_distribution_deletion(input_type)
     for baseline in (b for b in TARGET_BASELINES if b in intervals):
         for score in ("dqn_accuracy", "dqn_probability"):
             ours, theirs = intervals[REFERENCE], intervals[baseline]
             out[f"{baseline}/{score}"] = {
                 "deletion_lower": ours["deletion"][score]["high"] < theirs["deletion"][score]["low"],
+                f"{in_distribution}_lower": ours[in_distribution][score]["high"]
+                < theirs[in_distribution][score]["low"],
                 "insertion_higher": ours["insertion"][score]["low"] > theirs["insertion"][score]["high"],
             }
     return out
@@ -309,6 +349,14 @@ def auc_table(intervals: dict, paired: dict, by_run: dict, spread: dict, seconds
                  ("insertion", "dqn_accuracy"), ("insertion", "dqn_probability"), ("deletion", "branch_accuracy"),
                  ("insertion", "branch_accuracy")]]  # fmt: skip
         lines.append(f"| {method} | " + " | ".join(cells) + f" | {seconds[method]:.4f} |")
+    deletions = [mode for mode in next(iter(intervals.values())) if CURVES[mode][0] == "deletion"]
+    lines += ["", "## Deletion by substrate, DQN probability (lower is better)", "",
+              "Zeros are no class at all for semantic input and black for depth and rgb, values the DQN never saw; a "
+              "blur, and for semantic input the floor class (deleting obstacles), stay closer to its inputs.", "",
+              "| method | " + " | ".join(f"to {CURVES[m][1]}" for m in deletions) + " |",
+              "|---|" + "---|" * len(deletions)]  # fmt: skip
+    for method, iv in intervals.items():
+        lines.append(f"| {method} | " + " | ".join(cell(iv[m]["dqn_probability"]) for m in deletions) + " |")
     lines += ["", f"## Paired: {REFERENCE} minus baseline, same states (mean [95 % interval], Wilcoxon p over "
               "episodes)", "",
               "| baseline | deletion, DQN accuracy | deletion, DQN probability | insertion, DQN accuracy | "
@@ -325,7 +373,7 @@ def auc_table(intervals: dict, paired: dict, by_run: dict, spread: dict, seconds
               "| method | mode | " + " | ".join(by_run) + " | across runs: mean (std) [min, max] |",
               "|---|---|" + "---|" * len(by_run) + "---|"]  # fmt: skip
     for method in intervals:
-        for mode in MODES:
+        for mode in intervals[method]:
             cells = [cell(r[method][mode]["dqn_probability"]) for r in by_run.values()]
             x = spread[method][mode]["dqn_probability"]
             lines.append(
@@ -415,7 +463,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
         states = collect_dataset(dqn, env_cfg, e.states, e.epsilon, cfg.seed)
         images, subgoals = states["image"], states["subgoal_features"]
         episodes[name] = states["collector", "traj_ids"].numpy()
-        per_run[name] = faithfulness_of_run(dqn, branch, images, subgoals, cfg)
+        per_run[name] = faithfulness_of_run(dqn, branch, images, subgoals, cfg, env_cfg)
         picks = sweep_picks(states["collector", "traj_ids"], e.examples)
         actions = [ACTION_NAMES[a] for a in dqn(images[picks], subgoals[picks]).argmax(-1)]
         save_saliency_grid(run_dir / name / "examples.png", images[picks].numpy(),
@@ -443,22 +491,25 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
     intervals, paired = pooled_statistics(per_run, episodes, cfg)
     by_run, spread = per_run_statistics(per_run, episodes, cfg)
     seconds = {m: float(np.mean([r[m]["seconds_per_map"] for r in per_run.values()])) for m in e.methods}
-    for mode in MODES:
+    modes = curve_names(per_run)
+    for mode in modes:
         mean_curves = {m: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0) for m in e.methods}
         aucs = {m: np.array([intervals[m][mode][s]["mean"] for s in SCORES]) for m in e.methods}
         save_causal_curves(
             run_dir / f"{mode}.png",
             {m: c[:, :2] for m, c in mean_curves.items()},
             {m: a[:2] for m, a in aucs.items()},
-            mode,
+            CURVES[mode][0],
             ["DQN accuracy", "DQN probability"],
+            CURVES[mode][1],
         )
     result = {
         "runs": meta, "scores": SCORES, "auc": intervals, "paired_with_attention": paired,
         "auc_per_run": by_run, "auc_across_runs": spread,
-        "target": target_check(intervals), "ground_truth": ground_truth, "sanity": sanity, "seconds_per_map": seconds,
+        "target": target_check(intervals, meta[next(iter(meta))]["input"]), "ground_truth": ground_truth,
+        "sanity": sanity, "seconds_per_map": seconds,
         "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
-                            for mode in MODES} for m in e.methods},
+                            for mode in modes} for m in e.methods},
         "config": OmegaConf.to_container(cfg, resolve=True),
     }  # fmt: skip
     table = auc_table(intervals, paired, by_run, spread, seconds, episodes)

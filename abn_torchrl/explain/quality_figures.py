@@ -21,9 +21,10 @@ def _save(fig, filename: Path) -> None:
 
 
 def save_causal_curves(filename: Path, curves: dict[str, np.ndarray], aucs: dict[str, np.ndarray], mode: str,
-                       score_names: list[str]) -> None:  # fmt: skip
+                       score_names: list[str], substrate: str) -> None:  # fmt: skip
     """Mean curves of every method on one axis per score: ``curves[method]`` is (n_points, K),
-    ``aucs[method]`` the (K,) mean AUCs quoted in the legend."""
+    ``aucs[method]`` the (K,) mean AUCs quoted in the legend; ``substrate`` names where deleted
+    pixels go (or inserted ones come from)."""
     fig, axes = plt.subplots(1, len(score_names), figsize=(5.2 * len(score_names), 4.2), dpi=120, squeeze=False)
     for k, (ax, score) in enumerate(zip(axes[0], score_names, strict=True)):
         for method, curve in curves.items():
@@ -37,7 +38,9 @@ def save_causal_curves(filename: Path, curves: dict[str, np.ndarray], aucs: dict
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, title="method (AUC)", title_fontsize=7)
     better = "lower" if mode == "deletion" else "higher"
-    fig.suptitle(f"{mode.capitalize()} curves, mean over states ({better} AUC is better)", fontsize=10)
+    where = "to" if mode == "deletion" else "from"
+    fig.suptitle(f"{mode.capitalize()} curves ({where} {substrate}), mean over states ({better} AUC is better)",
+                 fontsize=10)  # fmt: skip
     _save(fig, filename)
 
 

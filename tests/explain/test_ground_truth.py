@@ -13,6 +13,9 @@ from abn_torchrl.explain.ground_truth import (
     pointing_hits,
     score_methods,
 )
+from abn_torchrl.explain.quality import ground_truth_of_run
+from abn_torchrl.explain.saliency import METHODS
+from abn_torchrl.modules import AttentionBranch, NavQNetwork
 from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
 
 ENV = {"input": "semantic", "layout": ["empty_room"], "image_size": 32, "max_steps": 40, "planner_min_iterations": 200,
@@ -90,3 +93,40 @@ def test_scores_rank_a_map_on_the_item_above_random():
     assert result["random"]["mass_ratio"]["low"] < 1.0 < result["random"]["mass_ratio"]["high"] + 0.2
     paired = result["random"]["paired_with_oracle"]["mass_ratio"]
     assert paired["low"] > 0 and paired["wilcoxon_p"] < 0.01
+
+
+def centre_furniture_network() -> NavQNetwork:
+    """A real NavQNetwork (32 x 32 input) with weights set by hand: Q(turn left) is the amount of furniture
+    that its centre feature columns see, Q(forward) a constant 0.5, so furniture ahead makes it turn."""
+    net = NavQNetwork(3, channels=(4, 4, 4), subgoal_channels=2, hidden=8, image_size=32)
+    with torch.no_grad():
+        for p in net.parameters():
+            p.zero_()
+        net.trunk[0].weight[0, FURNITURE] = 1.0
+        net.trunk[2].weight[0, 0] = 1.0
+        net.trunk[4].weight[0, 0] = 1.0
+        net.head[0].weight[0, 0, 1, 1] = 1.0
+        for y in range(4):
+            net.head[3].weight[0, [y * 4 + 1, y * 4 + 2]] = 1.0
+        net.head[5].weight[1, 0] = 1.0
+        net.head[5].bias[0] = 0.5
+    return net.eval().requires_grad_(False)
+
+
+def test_every_method_is_scored_on_the_decisive_states_of_a_dqn(compose_config):
+    cfg = compose_config("explain", ["explain.step=64", "explain.bootstrap=50", "explain.smoothgrad_samples=2",
+                                     "explain.ig_steps=4", "explain.perturbation_stride=4",
+                                     "explain.ground_truth.states=16", "explain.ground_truth.max_per_episode=4",
+                                     "explain.ground_truth.max_episodes=20", "explain.epsilon=0.2"])  # fmt: skip
+    net = centre_furniture_network()
+    truth, maps, result = ground_truth_of_run(net, AttentionBranch(net.feature_channels).eval(), ENV, cfg)
+    assert result["counts"]["rows"] == len(truth) >= 8 and set(result["methods"]) == set(METHODS)
+    assert all(m.shape == truth.masks.shape for m in maps.values())
+    scores = result["methods"]
+    # a map of what this network reads puts more than its even share of mass on the item; random does not
+    assert scores["perturbation"]["mass_ratio"]["low"] > 1.0 > scores["random"]["mass_ratio"]["low"]
+    # deleting the item's own pixels into the render without it flips the decision: the perturbation map's
+    # deletion falls faster than random's
+    deletion = {m: scores[m]["deletion_to_counterfactual"]["mean"] for m in ("perturbation", "random")}
+    assert deletion["perturbation"] < deletion["random"]
+    assert set(result["target"]) == {"random", "visual_backprop", "grad_cam"}

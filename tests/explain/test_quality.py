@@ -69,7 +69,9 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
                 assert ("paired_with_attention" in scores) == (method != "attention")
             assert (tmp_path / run / "decisive_examples.png").stat().st_size > 0
     table = (tmp_path / "auc.md").read_text()
-    assert "Ground truth: decisive clutter items" in table
+    assert "Ground truth: decisive clutter items" in table and "Deletion by substrate" in table
+    assert set(saved["auc"]["attention"]) == {"deletion", "insertion", "deletion_blur", "deletion_floor"}
+    assert all("deletion_floor_lower" in check for check in saved["target"].values())
     assert all(f"| {m} |" in table for m in METHODS) and "Wilcoxon" in table and "Sanity check" in table
     assert "episodes per run" in table and "across runs" in table and "mean abs rho" in table
     for png in ("deletion.png", "insertion.png", "a/examples.png", "a/sanity.png"):
@@ -104,11 +106,12 @@ def test_deleting_the_attended_pixels_drops_the_dqns_score_and_inserting_them_ra
     cfg = compose_config("explain", ["explain.methods=[attention,random]", "explain.step=8"])
     images = 0.5 * torch.rand(12, 3, 16, 16, generator=torch.Generator().manual_seed(0))  # dim but for the patch
     images[:, :, 4:8, 8:12] = 1.0
-    results = faithfulness_of_run(RegionDQN(), PatchBranch(), images, torch.zeros(12, 2), cfg)
+    results = faithfulness_of_run(RegionDQN(), PatchBranch(), images, torch.zeros(12, 2), cfg, {"input": "semantic"})
     dqn_probability = SCORES.index("dqn_probability")
     auc = {(m, mode): results[m][mode]["auc"][:, dqn_probability].mean() for m in ("attention", "random")
-           for mode in ("deletion", "insertion")}  # fmt: skip
+           for mode in ("deletion", "insertion", "deletion_floor")}  # fmt: skip
     assert auc["attention", "deletion"] < auc["random", "deletion"] - 0.2
+    assert auc["attention", "deletion_floor"] < auc["random", "deletion_floor"] - 0.2  # to the floor class: 1/3 bright
     assert auc["attention", "insertion"] > auc["random", "insertion"] + 0.15
     curve = results["attention"]["insertion"]["mean_curve"][:, dqn_probability]
     assert curve[0] < 0.5 < curve[-1]  # insertion rises from the blurred images
