@@ -25,15 +25,16 @@ from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
+from abn_torchrl.explain.figures import save_per_action_average
 from abn_torchrl.explain.ground_truth import DecisiveStates, collect_decisive_states, score_methods
 from abn_torchrl.explain.metrics import INSERTION_BLUR_SIGMA, auc, causal_curve
+from abn_torchrl.explain.paper_figures import SIDES, nearest_obstacle_masks, side_of, subgoal_sweep, thirds_by_action
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
 from abn_torchrl.explain.saliency import METHODS, gaussian_blur, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
-from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
-from abn_torchrl.transforms.segmentation import SegmentationToImage
+from abn_torchrl.transforms.segmentation import class_image
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
 REFERENCE = "attention"
@@ -52,10 +53,8 @@ def curve_substrates(images: torch.Tensor, env_cfg: dict | None) -> dict[str, tu
     """The causal curves for these images (``deletion_floor`` only for semantic input): name -> (direction,
     substrate images)."""
     semantic = env_cfg is not None and env_cfg.get("input") == "semantic"
-    floor = None
-    if semantic:
-        ids = torch.full((len(images), *images.shape[-2:]), SEMANTIC_CLASSES.index("floor"), dtype=torch.uint8)
-        floor = SegmentationToImage(env_cfg.get("semantic_encoding", "onehot"))._apply_transform(ids)
+    shape = (len(images), *images.shape[-2:])
+    floor = class_image("floor", shape, env_cfg.get("semantic_encoding", "onehot")) if semantic else None
     substrates = {
         "zeros": torch.zeros_like(images),
         "blur": gaussian_blur(images, INSERTION_BLUR_SIGMA),
@@ -214,6 +213,53 @@ def ground_truth_target(scores: dict) -> dict:
                        "deletion_lower": ours["deletion_to_counterfactual"]["high"]
                        < scores[baseline]["deletion_to_counterfactual"]["low"]}
             for baseline in GROUND_TRUTH_BASELINES if baseline in scores}  # fmt: skip
+
+
+def paper_figures_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch.Tensor, subgoals: torch.Tensor,
+                         attention: torch.Tensor, truth: DecisiveStates, truth_attention: torch.Tensor | None,
+                         env_cfg: dict, cfg: DictConfig, run_dir: Path) -> dict:  # fmt: skip
+    """Fig. 4 (per-action thirds, by nearest-obstacle side, and by decisive-item side), its figure, and
+    Fig. 5 (sub-goal sweep) as numbers, for one run's attention maps."""
+    actions = dqn(images, subgoals).argmax(-1).numpy()
+    nearest = nearest_obstacle_masks(images.numpy(), env_cfg)
+    sides = side_of(nearest) if nearest is not None else None
+    save_per_action_average(run_dir / "per_action_average.png", images.numpy(), attention.numpy(), actions,
+                            env_cfg["input"])  # fmt: skip
+    explained = ExplainedQNetwork(dqn, branch, "mean").eval()
+    out = {"fig4": thirds_by_action(attention.numpy(), actions, sides),
+           "fig5": subgoal_sweep(explained, images, subgoals, cfg.maps.sweep_distance_m,
+                                 env_cfg.get("subgoal_max_distance", 2.0))}  # fmt: skip
+    if truth_attention is not None:
+        out["fig4_decisive_item"] = thirds_by_action(truth_attention.numpy(), truth.actions.numpy(),
+                                                     side_of(truth.masks.numpy()))  # fmt: skip
+    return out
+
+
+def paper_figures_table(figures: dict) -> str:
+    def shares(x: dict) -> str:
+        return " / ".join(f"{x[side]:.2f}" for side in SIDES) + f" (n={x['count']})" if x["count"] else "-"
+
+    lines = ["## The paper's figures as numbers (attention map)", "",
+             "Fig. 4: the attention mass share in the left / middle / right image thirds per chosen action, over "
+             "all states, then split by the third the nearest obstacle is in (semantic: the lowest wall or furniture "
+             "row; depth: the nearest pixels) and, on the ground-truth states, the third the decisive item is in. "
+             "Fig. 5: the same images with the sub-goal moved from ahead to +-pi/4 (mean absolute map change over "
+             "the mean map value, left / right share change, and how often the DQN's action changes).", ""]  # fmt: skip
+    for run, f in figures.items():
+        lines += [f"### {run}", "", "| action | all states | " + " | ".join(f"nearest obstacle {s}" for s in SIDES)
+                  + " | " + " | ".join(f"decisive item {s}" for s in SIDES) + " |", "|---|" + "---|" * 7]  # fmt: skip
+        for action, row in f["fig4"].items():
+            near = [shares(row["by_obstacle_side"][s]) for s in SIDES] if "by_obstacle_side" in row else ["-"] * 3
+            decisive = f.get("fig4_decisive_item", {}).get(action, {}).get("by_obstacle_side")
+            item = [shares(decisive[s]) for s in SIDES] if decisive else ["-"] * 3
+            lines.append(f"| {action} | {shares(row)} | " + " | ".join(near + item) + " |")
+        lines += ["", "| sub-goal | map change | left share change | right share change | action changed |",
+                  "|---|---:|---:|---:|---:|"]  # fmt: skip
+        for label, x in f["fig5"].items():
+            lines.append(f"| 0 -> {label} | {x['relative_mean_abs_difference']:.3f} | {x['left_share_change']:+.3f} | "
+                         f"{x['right_share_change']:+.3f} | {x['action_changed']:.2f} |")  # fmt: skip
+        lines.append("")
+    return "\n".join(lines) + "\n"
 
 
 def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, images: torch.Tensor,
@@ -454,7 +500,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
     """The explanation-quality study of ``cfg.runs`` into ``run_dir``; returns what ``explain.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
     e = cfg.explain
-    per_run, sanity, meta, episodes, ground_truth = {}, {}, {}, {}, {}
+    per_run, sanity, meta, episodes, ground_truth, figures = {}, {}, {}, {}, {}, {}
     for name, run in cfg.runs.items():
         dqn, train_cfg = load_dqn_network(run.dqn)
         dqn.requires_grad_(False)
@@ -485,6 +531,8 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
                                {m: maps[shown].numpy() for m, maps in truth_maps.items()},
                                [ACTION_NAMES[a] for a in truth.actions[shown]], env_cfg["input"],
                                outlines=truth.masks[shown].numpy())  # fmt: skip
+        figures[name] = paper_figures_of_run(dqn, branch, images, subgoals, per_run[name][REFERENCE]["maps"], truth,
+                                             truth_maps.get(REFERENCE), env_cfg, cfg, run_dir / name)  # fmt: skip
         meta[name] = {"dqn": str(run.dqn), "branch": str(run.branch), "input": env_cfg["input"], "states": len(images),
                       "episodes": len(np.unique(episodes[name]))}  # fmt: skip
 
@@ -507,12 +555,15 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
         "runs": meta, "scores": SCORES, "auc": intervals, "paired_with_attention": paired,
         "auc_per_run": by_run, "auc_across_runs": spread,
         "target": target_check(intervals, meta[next(iter(meta))]["input"]), "ground_truth": ground_truth,
-        "sanity": sanity, "seconds_per_map": seconds,
+        "paper_figures": figures, "sanity": sanity, "seconds_per_map": seconds,
         "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
                             for mode in modes} for m in e.methods},
         "config": OmegaConf.to_container(cfg, resolve=True),
     }  # fmt: skip
     table = auc_table(intervals, paired, by_run, spread, seconds, episodes)
-    write_text_atomic(run_dir / "auc.md", table + "\n" + ground_truth_table(ground_truth) + "\n" + sanity_table(sanity))
+    write_text_atomic(
+        run_dir / "auc.md",
+        "\n".join([table, ground_truth_table(ground_truth), paper_figures_table(figures), sanity_table(sanity)]),
+    )
     write_text_atomic(run_dir / "explain.json", json.dumps(result, indent=2))
     return result

@@ -14,6 +14,12 @@ CLASS_COLORS = torch.from_numpy(SEMANTIC_PALETTE / 255.0).float()
 ENCODINGS = ("onehot", "color")
 
 
+def class_image(class_name: str, shape: tuple[int, ...], encoding: str = "onehot") -> torch.Tensor:
+    """The network image (*shape[:-2], 3, H, W) of a view showing only ``class_name`` (e.g. all floor)."""
+    ids = torch.full(shape, SEMANTIC_CLASSES.index(class_name), dtype=torch.uint8)
+    return SegmentationToImage(encoding)._apply_transform(ids)
+
+
 class SegmentationToImage(Transform):
     """``semantic`` uint8 (..., H, W) -> float32 (..., 3, H, W): one-hot per class or class colours.
 

@@ -70,11 +70,21 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
             assert (tmp_path / run / "decisive_examples.png").stat().st_size > 0
     table = (tmp_path / "auc.md").read_text()
     assert "Ground truth: decisive clutter items" in table and "Deletion by substrate" in table
+    assert "The paper's figures as numbers" in table and "0 -> +pi/4" in table
+    assert set(saved["paper_figures"]["a"]["fig5"]) == {"+pi/4", "-pi/4"}
+    assert sum(row["count"] for row in saved["paper_figures"]["a"]["fig4"].values()) == 40
     assert set(saved["auc"]["attention"]) == {"deletion", "insertion", "deletion_blur", "deletion_floor"}
     assert all("deletion_floor_lower" in check for check in saved["target"].values())
     assert all(f"| {m} |" in table for m in METHODS) and "Wilcoxon" in table and "Sanity check" in table
     assert "episodes per run" in table and "across runs" in table and "mean abs rho" in table
-    for png in ("deletion.png", "insertion.png", "a/examples.png", "a/sanity.png"):
+    for png in (
+        "deletion.png",
+        "insertion.png",
+        "deletion_floor.png",
+        "a/examples.png",
+        "a/sanity.png",
+        "a/per_action_average.png",
+    ):
         image = imageio.imread(tmp_path / png)
         assert image.shape[0] > 100 and np.std(image) > 0
 
