@@ -184,7 +184,8 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
     print(f"attention branch: validation agreement with the DQN {branch['validation']['agreement']:.3f}")
     branch_checkpoint = run_dir / "attention" / "checkpoints" / "attention_branch.pt"
     real_proxy_stage(cfg, str(checkpoint), str(branch_checkpoint), result, run_dir)
-    explain_cfg = OmegaConf.create({"explain": cfg.explain, "distill": cfg.distill, "seed": cfg.explain_seed,
+    explain_cfg = OmegaConf.create({"explain": cfg.explain, "distill": cfg.distill, "maps": cfg.maps,
+                                    "seed": cfg.explain_seed,
                                     "runs": {"pipeline": {"dqn": str(checkpoint), "branch": str(branch_checkpoint)}},
                                     "torch_threads": cfg.train.torch_threads})  # fmt: skip
     quality = explain(explain_cfg, run_dir / "explain")["auc"]["attention"]
