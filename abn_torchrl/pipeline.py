@@ -46,6 +46,7 @@ from abn_torchrl.evaluate import (
 from abn_torchrl.explain.quality import explain
 from abn_torchrl.explain.quality import validate_settings as validate_explain_settings
 from abn_torchrl.real_demo import real_demo
+from abn_torchrl.record import write_run_page
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
 from abn_torchrl.train_dqn import train
@@ -193,7 +194,7 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
         f"explanation quality: attention deletion AUC {quality['deletion']['dqn_probability']['mean']:.3f}, "
         f"insertion AUC {quality['insertion']['dqn_probability']['mean']:.3f} (DQN probability)"
     )
-    print(f"results in {run_dir}")
+    print(f"results in {run_dir}; every figure and table: {write_run_page(run_dir)}")
 
 
 @hydra.main(config_path="../conf", config_name="pipeline", version_base="1.3")
