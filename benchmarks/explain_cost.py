@@ -1,4 +1,5 @@
-"""Cost of explaining: the explained policy (DQN action + attention map in one forward), then one map
+"""Cost of explaining: the explained policy (DQN action + attention map in one forward; also with the branch's
+batch norms not folded into its convolutions), then one map
 and 64 maps of every saliency method, each against the plain DQN forward of the same batch, side by
 side in one run.
 
@@ -16,9 +17,11 @@ import time
 
 import torch
 from tensordict import TensorDict
+from tensordict.nn import TensorDictModule
 
 from abn_torchrl.explain.saliency import METHODS, make_saliency
-from abn_torchrl.modules import AttentionBranch, NavQNetwork, make_explained_policy, make_q_actor
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, make_explained_policy, make_q_actor
+from abn_torchrl.modules.attention_branch import EXPLAINED_OUT_KEYS
 
 SLOW = ("smoothgrad", "integrated_gradients", "perturbation")
 
@@ -52,6 +55,8 @@ def main() -> None:
         dqn, channels, size = NavQNetwork(3, channels=(16, 32, 32), hidden=128).eval(), 3, 64
         branch = AttentionBranch(dqn.feature_channels).eval()
     plain, explained = make_q_actor(dqn).eval(), make_explained_policy(dqn, branch)
+    unfused = TensorDictModule(ExplainedQNetwork(dqn, branch.eval()), in_keys=["image", "subgoal_features"],
+                               out_keys=EXPLAINED_OUT_KEYS).eval()  # fmt: skip
     rows = []
     with torch.no_grad():
         for batch in (1, 64):
@@ -59,16 +64,18 @@ def main() -> None:
                                "subgoal_features": torch.rand(batch, 2)}, [batch])  # fmt: skip
             t_plain = median_ms(lambda d=data: plain(d.clone()), args.repeats)
             t_explained = median_ms(lambda d=data: explained(d.clone()), args.repeats)
-            rows.append((batch, t_plain, t_explained))
+            t_unfused = median_ms(lambda d=data: unfused(d.clone()), args.repeats)
+            rows.append((batch, t_plain, t_explained, t_unfused))
     print(f"torch threads {args.threads}, input {channels}x{size}x{size}, medians of {args.repeats} calls\n")
-    print("| batch | DQN forward [ms] | explained policy (action + map) [ms] | ratio |")
-    print("|---:|---:|---:|---:|")
-    for batch, t_plain, t_explained in rows:
-        print(f"| {batch} | {t_plain:.3f} | {t_explained:.3f} | {t_explained / t_plain:.2f} |")
+    print("| batch | DQN forward [ms] | explained policy (action + map) [ms] | ratio | branch not fused [ms] | ratio |")
+    print("|---:|---:|---:|---:|---:|---:|")
+    for batch, t_plain, t_explained, t_unfused in rows:
+        print(f"| {batch} | {t_plain:.3f} | {t_explained:.3f} | {t_explained / t_plain:.2f} | {t_unfused:.3f} | "
+              f"{t_unfused / t_plain:.2f} |")  # fmt: skip
 
     print("\n| method | 1 map [ms] | ratio to DQN forward | 64 maps [ms] | ratio to DQN forward |")
     print("|---|---:|---:|---:|---:|")
-    plain_ms = {batch: t_plain for batch, t_plain, _ in rows}
+    plain_ms = {batch: t_plain for batch, t_plain, *_ in rows}
     for name in METHODS:
         method = make_saliency(name, dqn, branch)
         cells = []

@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import copy
+import functools
 from collections.abc import Sequence
 
 import torch
 import torch.nn.functional as F
 from tensordict.nn import TensorDictModule
 from torch import nn
+from torch.nn.utils.fusion import fuse_conv_bn_eval
 
 from abn_torchrl.modules.q_network import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork
 
@@ -41,6 +44,20 @@ class AttentionBranch(nn.Module):
         logits = maps.mean(dim=(-2, -1))
         return logits.reshape(*batch, -1), maps.reshape(*batch, *maps.shape[-3:])
 
+    def fused(self) -> AttentionBranch:
+        """An eval-mode copy with every batch norm folded into the convolution before it: the same outputs
+        (to float rounding) in fewer operations, a snapshot of the current weights."""
+        copied = copy.deepcopy(self).eval()
+        layers = list(copied.layers)
+        folded = []
+        for layer in layers:
+            if isinstance(layer, nn.BatchNorm2d) and folded and isinstance(folded[-1], nn.Conv2d):
+                folded[-1] = fuse_conv_bn_eval(folded[-1], layer)
+            else:
+                folded.append(layer)
+        copied.layers = nn.Sequential(*folded)
+        return copied
+
 
 def attention_map(action_maps: torch.Tensor, variant: str = "mean", action: torch.Tensor | None = None) -> torch.Tensor:
     """The raw (h, w) attention map: mean over the k action channels, or the ``action`` channel."""
@@ -54,12 +71,18 @@ def attention_map(action_maps: torch.Tensor, variant: str = "mean", action: torc
     raise ValueError(f"map variant must be one of {MAP_VARIANTS}, got {variant!r}")
 
 
+@functools.lru_cache(maxsize=16)
+def _linear_interpolation(n: int, size: int) -> torch.Tensor:
+    """(size, n): 1-D linear upsampling as a matrix (``align_corners=False``, as ``F.interpolate``)."""
+    return F.interpolate(torch.eye(n)[:, None, :], size=size, mode="linear", align_corners=False)[:, 0, :].T
+
+
 def upsample(raw_map: torch.Tensor, size: int) -> torch.Tensor:
-    """Bilinear upsampling of (..., h, w) maps to (..., size, size)."""
-    batch = raw_map.shape[:-2]
-    flat = raw_map.reshape(-1, 1, *raw_map.shape[-2:])
-    up = F.interpolate(flat, size=(size, size), mode="bilinear", align_corners=False)
-    return up.reshape(*batch, size, size)
+    """Bilinear upsampling of (..., h, w) maps to (..., size, size): ``F.interpolate``'s bilinear, done as
+    two small matrix products (bilinear is separable), which is cheaper for one map."""
+    rows = _linear_interpolation(raw_map.shape[-2], size).to(raw_map)
+    columns = _linear_interpolation(raw_map.shape[-1], size).to(raw_map)
+    return rows @ raw_map @ columns.T
 
 
 class ExplainedQNetwork(nn.Module):
@@ -94,8 +117,10 @@ EXPLAINED_OUT_KEYS = [
 
 def make_explained_policy(dqn: NavQNetwork, branch: AttentionBranch, variant: str = "mean") -> TensorDictModule:
     """A TensorDictModule (``image``, ``subgoal_features`` -> :data:`EXPLAINED_OUT_KEYS`), in eval
-    mode, usable as the policy of ``env.rollout`` and torchrl collectors."""
+    mode, usable as the policy of ``env.rollout`` and torchrl collectors. It runs the branch
+    :meth:`~AttentionBranch.fused`, so it holds a snapshot of the branch's weights: build it again
+    after training the branch further."""
     module = TensorDictModule(
-        ExplainedQNetwork(dqn, branch, variant), in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=EXPLAINED_OUT_KEYS
+        ExplainedQNetwork(dqn, branch.fused(), variant), in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=EXPLAINED_OUT_KEYS
     )
     return module.eval()

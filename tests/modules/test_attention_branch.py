@@ -53,6 +53,25 @@ def test_explained_policy_gives_the_dqns_actions_and_input_sized_maps(parts):
     torch.testing.assert_close(out["attention_probs"].sum(-1), torch.ones(256))
 
 
+def test_the_explained_policy_gives_the_maps_of_the_unfused_branch(parts):
+    dqn, branch = parts
+    with torch.no_grad():  # batch-norm statistics that are not the identity, so folding them matters
+        for layer in branch.layers:
+            if isinstance(layer, torch.nn.BatchNorm2d):
+                layer.running_mean.uniform_(-0.5, 0.5)
+                layer.running_var.uniform_(0.5, 2.0)
+    image, subgoal = torch.rand(64, 3, 32, 32), torch.rand(64, 2) * 2 - 1
+    out = make_explained_policy(dqn, branch)(TensorDict({"image": image, "subgoal_features": subgoal}, [64]))
+    with torch.no_grad():
+        expected = ExplainedQNetwork(dqn, branch.eval())(image, subgoal)
+        reference = torch.nn.functional.interpolate(expected[5][:, None], size=(32, 32), mode="bilinear")[:, 0]
+    torch.testing.assert_close(out["attention_logits"], expected[3])
+    torch.testing.assert_close(out["attention_map"], expected[6])
+    torch.testing.assert_close(expected[6], reference)  # the matrix upsampling is F.interpolate's bilinear
+    assert sum(isinstance(m, torch.nn.BatchNorm2d) for m in branch.fused().modules()) == 0
+    assert sum(isinstance(m, torch.nn.BatchNorm2d) for m in branch.modules()) == 2  # the original is untouched
+
+
 def test_explained_policy_runs_in_rollouts_and_collectors(parts):
     dqn, branch = parts
     policy = make_explained_policy(dqn, branch, variant="action")
