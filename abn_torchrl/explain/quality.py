@@ -39,7 +39,7 @@ from abn_torchrl.transforms.segmentation import class_image
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
 REFERENCE = "attention"
 TARGET_BASELINES = ("visual_backprop", "random")
-GROUND_TRUTH_BASELINES = ("random", "visual_backprop", "grad_cam")
+GROUND_TRUTH_BASELINES = ("random", "edges", "visual_backprop", "grad_cam")
 GROUND_TRUTH_SEED_OFFSET = 200_000  # the decisive states' episodes: after the study's states, before the sanity check's
 CHUNK = 64
 # causal curves: name -> (direction, substrate). "deletion" (to zeros) and "insertion" (from a blur) are

@@ -4,7 +4,9 @@ The explained decision is the frozen DQN's greedy action; only the image is attr
 perturbed, never the sub-goal. ``attention`` / ``attention_action`` are the attention branch's maps
 (the paper's channel mean, and the chosen action's channel); ``visual_backprop`` is
 :mod:`abn_torchrl.explain.visual_backprop`; Grad-CAM, SmoothGrad and Integrated Gradients come from
-captum; ``perturbation`` is Greydanus et al. (2018) on the Q-vector; ``random`` is the floor.
+captum; ``perturbation`` is Greydanus et al. (2018) on the Q-vector; ``edges`` (the image's gradient
+magnitude, which never looks at the DQN: Adebayo et al., 2018, found many maps resemble it) and
+``random`` are the model-free floors.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
 
 SaliencyFn = Callable[[torch.Tensor, torch.Tensor], torch.Tensor]
 METHODS = ("attention", "attention_action", "visual_backprop", "grad_cam", "smoothgrad", "integrated_gradients",
-           "perturbation", "random")  # fmt: skip
+           "perturbation", "edges", "random")  # fmt: skip
 NEEDS_BRANCH = ("attention", "attention_action")
 
 
@@ -127,6 +129,22 @@ def perturbation_saliency(dqn: NavQNetwork, sigma: float, stride: int, blur_sigm
     return saliency
 
 
+def edge_saliency(sigma: float = 1.0) -> SaliencyFn:
+    """The input's Sobel gradient magnitude summed over channels, blurred by ``sigma`` px: where the
+    image changes (class boundaries, object outlines), whatever the DQN does."""
+    sobel = torch.tensor([[-1.0, 0.0, 1.0], [-2.0, 0.0, 2.0], [-1.0, 0.0, 1.0]])
+    kernels = torch.stack([sobel, sobel.T])[:, None]
+
+    def saliency(images: torch.Tensor, subgoals: torch.Tensor) -> torch.Tensor:
+        n, c, h, w = images.shape
+        padded = F.pad(images.reshape(n * c, 1, h, w), (1, 1, 1, 1), mode="replicate")
+        gradients = F.conv2d(padded, kernels.to(images)).reshape(n, c, 2, h, w)
+        magnitude = gradients.pow(2).sum(2).sqrt().sum(1)
+        return gaussian_blur(magnitude[:, None], sigma)[:, 0]
+
+    return saliency
+
+
 def random_saliency(seed: int) -> SaliencyFn:
     """Uniform noise maps, reproducible: the ``k``-th call draws from a generator seeded ``seed + k``."""
     calls = itertools.count(seed)
@@ -158,6 +176,7 @@ def make_saliency(name: str, dqn: NavQNetwork, branch: AttentionBranch | None = 
         "perturbation": lambda: perturbation_saliency(
             dqn, perturbation_sigma, perturbation_stride, perturbation_blur_sigma
         ),
+        "edges": edge_saliency,
         "random": lambda: random_saliency(seed),
     }
     return builders[name]()

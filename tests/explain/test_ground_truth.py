@@ -129,4 +129,4 @@ def test_every_method_is_scored_on_the_decisive_states_of_a_dqn(compose_config):
     # deletion falls faster than random's
     deletion = {m: scores[m]["deletion_to_counterfactual"]["mean"] for m in ("perturbation", "random")}
     assert deletion["perturbation"] < deletion["random"]
-    assert set(result["target"]) == {"random", "visual_backprop", "grad_cam"}
+    assert set(result["target"]) == {"random", "edges", "visual_backprop", "grad_cam"}

@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from abn_torchrl.explain.saliency import METHODS, gaussian_blur, make_saliency
+from abn_torchrl.explain.sanity import with_random_trunk
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
 
 
@@ -134,3 +135,13 @@ def test_unknown_methods_and_missing_branch_are_clear_errors(model):
         make_saliency("lime", dqn)
     with pytest.raises(ValueError, match="needs an attention branch"):
         make_saliency("attention", dqn)
+
+
+def test_edges_mark_an_outline_and_ignore_the_dqn(model):
+    dqn, _, _, subgoals = model
+    images = torch.zeros(5, 3, 32, 32)
+    images[:, 0, 10:20, 10:20] = 1.0
+    maps = make_saliency("edges", dqn)(images, subgoals)
+    assert (maps[:, 15, 10] > 10 * maps[:, 15, 15].clamp_min(1e-6)).all()  # on the outline, not inside
+    assert maps[:, 2, 2].max() < 1e-6  # nothing where the image is flat
+    torch.testing.assert_close(maps, make_saliency("edges", with_random_trunk(dqn, 0))(images, subgoals))
