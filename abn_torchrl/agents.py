@@ -13,8 +13,17 @@ from torchrl.objectives import DQNLoss
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs.factory import action_history, split_env_config
+from abn_torchrl.envs.real_proxy import require_held_out_look
 from abn_torchrl.modules import AttentionBranch, NavQNetwork, SegNet, make_q_actor
 from abn_torchrl.transforms import SelectInput
+
+
+def checked_load(key: str, load, *args):
+    """``load(*args)``, a bad checkpoint becoming a :class:`ConfigError` naming the config ``key``."""
+    try:
+        return load(*args)
+    except CheckpointError as err:
+        raise ConfigError(f"{key}: {err}") from None
 
 
 def build_network(cfg: DictConfig) -> NavQNetwork:
@@ -99,19 +108,15 @@ def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]
     semantic agents a SegNet trained on images of their size: the loadable ``real_proxy.segnet``, or
     ``planned_segnet`` (image size, view seeds) for one the caller has yet to train. Returns the episode
     seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
-    if real_proxy.env.appearance == "sim":
-        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+    require_held_out_look(real_proxy.env.appearance)
     for env in agents.values():
         split_env_config(OmegaConf.merge(env, real_proxy.env))
     semantic = {name: env for name, env in agents.items() if env.input == "semantic"}
     if not semantic:
         return {}
     if planned_segnet is None:
-        try:
-            _, size = load_segnet(real_proxy.segnet)
-            views = load_segnet_view_seeds(real_proxy.segnet)
-        except CheckpointError as err:
-            raise ConfigError(f"real_proxy.segnet: {err}") from None
+        _, size = checked_load("real_proxy.segnet", load_segnet, real_proxy.segnet)
+        views = checked_load("real_proxy.segnet", load_segnet_view_seeds, real_proxy.segnet)
         what, trained = "real_proxy.segnet", "was trained"
     else:
         (size, views), what, trained = planned_segnet, "the run's SegNet", "will train"

@@ -25,10 +25,9 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, ListConfig, OmegaConf
 from tqdm import tqdm
 
-from abn_torchrl.agents import load_dqn, load_segnet, training_seeds, validate_real_proxy
+from abn_torchrl.agents import checked_load, load_dqn, load_segnet, training_seeds, validate_real_proxy
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.config import (
     ConfigError,
     require_choices,
@@ -277,10 +276,7 @@ def validate(cfg: DictConfig) -> None:
             raise ConfigError(f"reliance.{key} must be positive, got {cfg.reliance[key]!r}")
     agents = {}
     for path in checkpoints_of(cfg):
-        try:
-            train_cfg = load_dqn(path)[1]
-        except CheckpointError as err:
-            raise ConfigError(f"checkpoint: {err}") from None
+        train_cfg = checked_load("checkpoint", load_dqn, path)[1]
         agents[path] = OmegaConf.merge(train_cfg.env, env_overrides(cfg))
         for column in columns:
             split_env_config(column_env(agents[path], column, cfg.homes, cfg.real_proxy.env))

@@ -26,10 +26,10 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from abn_torchrl.agents import stored_config, training_seeds, validate_real_proxy, view_seeds
+from abn_torchrl.agents import checked_load, stored_config, training_seeds, validate_real_proxy, view_seeds
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
+from abn_torchrl.checkpoint import load_checkpoint
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.distill import distill
 from abn_torchrl.distillation import validate_settings as validate_distill
@@ -69,10 +69,7 @@ def validate(cfg: DictConfig) -> None:
         validate_training(cfg)
         agent, train_cfg = "the agent this run trains", cfg
     else:
-        try:
-            train_cfg = stored_config(load_checkpoint(cfg.dqn_checkpoint, "dqn"))
-        except CheckpointError as err:
-            raise ConfigError(f"dqn_checkpoint: {err}") from None
+        train_cfg = stored_config(checked_load("dqn_checkpoint", load_checkpoint, cfg.dqn_checkpoint, "dqn"))
         agent = "dqn_checkpoint"
     validate_homes(cfg.homes)
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")

@@ -13,10 +13,16 @@ import hydra
 import torch
 from omegaconf import DictConfig, OmegaConf
 
-from abn_torchrl.agents import load_branch, load_dqn_network, load_segnet, training_seeds, validate_real_proxy
+from abn_torchrl.agents import (
+    checked_load,
+    load_branch,
+    load_dqn_network,
+    load_segnet,
+    training_seeds,
+    validate_real_proxy,
+)
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
@@ -25,25 +31,17 @@ from abn_torchrl.modules import MAP_VARIANTS, make_explained_policy
 from abn_torchrl.scene import available_layouts
 
 
-def _load(key: str, load, *args):
-    """``load(*args)``, a bad checkpoint becoming a :class:`ConfigError` naming ``key``."""
-    try:
-        return load(*args)
-    except CheckpointError as err:
-        raise ConfigError(f"{key}: {err}") from None
-
-
 def validate(cfg: DictConfig) -> None:
     require_positive_int(cfg.max_steps, "max_steps")
     require_positive_int(cfg.fps, "fps")
     require_positive_int(cfg.torch_threads, "torch_threads")
     require_choices(cfg.layouts, available_layouts(), "layouts")
     require_choices([cfg.map_variant], MAP_VARIANTS, "map_variant")
-    dqn, train_cfg = _load("dqn_checkpoint", load_dqn_network, cfg.dqn_checkpoint)
+    dqn, train_cfg = checked_load("dqn_checkpoint", load_dqn_network, cfg.dqn_checkpoint)
     if train_cfg.env.input != "semantic":
         raise ConfigError(f"dqn_checkpoint: the demo feeds the SegNet's output to the DQN, so it needs a semantic "
                           f"agent, got input {train_cfg.env.input!r}")  # fmt: skip
-    _load("attention_checkpoint", load_branch, cfg.attention_checkpoint, dqn)
+    checked_load("attention_checkpoint", load_branch, cfg.attention_checkpoint, dqn)
     segnet_seeds = validate_real_proxy(cfg.real_proxy, {cfg.dqn_checkpoint: train_cfg.env})
     seeds = range(cfg.seed, cfg.seed + len(cfg.layouts))  # layout i runs episode seed + i
     require_disjoint_seeds("seed", seeds, training_seeds(train_cfg, cfg.dqn_checkpoint) | segnet_seeds)

@@ -29,6 +29,7 @@ from abn_torchrl.config import ConfigError, require_disjoint_seeds, require_posi
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses
 from abn_torchrl.envs.factory import split_env_config
+from abn_torchrl.envs.real_proxy import require_held_out_look
 from abn_torchrl.modules import SegNet
 from abn_torchrl.scene import SEMANTIC_CLASSES
 from abn_torchrl.scene.ego_views import colorize_semantic, save_ego_strip
@@ -42,8 +43,7 @@ def validate(cfg: DictConfig) -> None:
     """Check every key before anything starts; one clear error naming the key."""
     s = cfg.segnet
     env_config, _ = split_env_config(data_env_config(cfg))
-    if env_config.appearance == "sim":
-        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+    require_held_out_look(env_config.appearance)
     for key in ("convs_per_stage", "train_images", "val_images", "frame_stride", "epochs", "batch_size",
                 "grid_images"):  # fmt: skip
         require_positive_int(s[key], f"segnet.{key}")

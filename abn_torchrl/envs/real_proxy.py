@@ -13,6 +13,12 @@ from abn_torchrl.config import ConfigError
 from abn_torchrl.envs.factory import make_env, split_env_config
 
 
+def require_held_out_look(appearance: str) -> None:
+    """The real proxy's ``real_proxy.env.appearance`` must be a look the agents never trained in."""
+    if appearance == "sim":
+        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+
+
 def make_real_proxy_env(
     cfg: Mapping[str, Any] | DictConfig, segnet: torch.nn.Module | None = None, seed: int | None = None
 ) -> TransformedEnv:
@@ -22,8 +28,7 @@ def make_real_proxy_env(
     ``segnet``'s segmentation of the camera image, never the simulator's labels.
     """
     config, _ = split_env_config(cfg)
-    if config.appearance == "sim":
-        raise ConfigError("real_proxy.env.appearance must be a held-out appearance, not 'sim'")
+    require_held_out_look(config.appearance)
     if "semantic" not in config.sensors:
         return make_env(cfg, seed=seed)
     if segnet is None:

@@ -11,8 +11,9 @@ from __future__ import annotations
 import hydra
 from omegaconf import DictConfig
 
+from abn_torchrl.agents import checked_load
 from abn_torchrl.app import run_app
-from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
+from abn_torchrl.checkpoint import load_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.distillation import validate_settings as validate_distill
 from abn_torchrl.explain.quality import REFERENCE, explain, validate_settings
@@ -28,10 +29,7 @@ def validate(cfg: DictConfig) -> None:
         for key, kind in (("dqn", "dqn"), ("branch", "attention_branch")):
             if run.get(key) is None:
                 raise ConfigError(f"runs.{name}.{key} is missing")
-            try:
-                state = load_checkpoint(run[key], kind)
-            except CheckpointError as err:
-                raise ConfigError(f"runs.{name}.{key}: {err}") from None
+            state = checked_load(f"runs.{name}.{key}", load_checkpoint, run[key], kind)
             if kind == "dqn":
                 inputs[name] = (state["config"]["env"]["input"], state["config"]["env"]["image_size"])
     if len(set(inputs.values())) > 1:
