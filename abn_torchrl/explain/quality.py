@@ -406,11 +406,14 @@ def auc_table(intervals: dict, paired: dict, by_run: dict, spread: dict, seconds
     lines += ["", f"## Paired: {REFERENCE} minus baseline, same states (mean [95 % interval], Wilcoxon p over "
               "episodes)", "",
               "| baseline | deletion, DQN accuracy | deletion, DQN probability | insertion, DQN accuracy | "
-              "insertion, DQN probability |", "|---|---|---|---|---|"]  # fmt: skip
+              "insertion, DQN probability | " + " | ".join(f"deletion to {CURVES[m][1]}, DQN probability"
+                                                           for m in deletions[1:]) + " |",
+              "|---|---|---|---|---|" + "---|" * len(deletions[1:])]  # fmt: skip
     for method, by_mode in paired.items():
         cells = []
         for mode, score in [("deletion", "dqn_accuracy"), ("deletion", "dqn_probability"),
-                            ("insertion", "dqn_accuracy"), ("insertion", "dqn_probability")]:  # fmt: skip
+                            ("insertion", "dqn_accuracy"), ("insertion", "dqn_probability"),
+                            *[(m, "dqn_probability") for m in deletions[1:]]]:  # fmt: skip
             d = by_mode[mode][score]
             p = "n/a" if d["wilcoxon_p"] is None else f"{d['wilcoxon_p']:.1e}"
             cells.append(f"{d['mean_difference']:+.3f} [{d['low']:+.3f}, {d['high']:+.3f}], p={p}")
