@@ -79,9 +79,14 @@ def validate_settings(cfg: DictConfig) -> None:
     e = cfg.explain
     for key in ("step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
         require_positive_int(e[key], f"explain.{key}")
-    require_collected_frames(e.states, "explain.states")
+    require_positive_int(e.states, "explain.states")
+    require_positive_int(e.max_states_per_episode, "explain.max_states_per_episode")
+    require_collected_frames(e.collected_frames, "explain.collected_frames")
     if e.states < 2:
         raise ConfigError("explain.states must be at least 2 (the intervals resample states)")
+    if e.collected_frames < e.states:
+        raise ConfigError(f"explain.collected_frames ({e.collected_frames}) must be at least explain.states "
+                          f"({e.states})")  # fmt: skip
     require_choices(e.methods, METHODS, "explain.methods")
     if REFERENCE not in e.methods:
         raise ConfigError(f"explain.methods must include {REFERENCE!r}, the map the baselines are compared with")
@@ -109,6 +114,24 @@ def validate_settings(cfg: DictConfig) -> None:
     if milestones != sorted(set(milestones)) or (milestones and milestones[-1] >= s.epochs):
         raise ConfigError(f"explain.sanity.milestones must be increasing epochs below explain.sanity.epochs "
                           f"({s.epochs}), got {milestones}")  # fmt: skip
+
+
+def spread_states(dqn: NavQNetwork, env_cfg: dict, e: DictConfig, seed: int):
+    """``e.states`` held-out states (fewer if the frames run out), at most ``e.max_states_per_episode`` of
+    each episode (evenly spaced in it), from ``e.collected_frames`` consecutive frames of the DQN's own
+    episodes; a greedy loop would otherwise fill the set with a few long episodes."""
+    frames = collect_dataset(dqn, env_cfg, e.collected_frames, e.epsilon, seed)
+    episode_ids = frames["collector", "traj_ids"]
+    keep = []
+    for episode in episode_ids.unique(sorted=True):
+        members = torch.nonzero(episode_ids == episode)[:, 0]
+        take = torch.linspace(0, len(members) - 1, min(len(members), e.max_states_per_episode)).round().long()
+        keep.append(members[take.unique()])
+    keep = torch.cat(keep)[: e.states]
+    if len(keep) < e.states:  # the report gives the states and episodes each run has
+        print(f"explain: {e.collected_frames} frames gave {len(keep)} states at {e.max_states_per_episode} per "
+              f"episode, fewer than explain.states ({e.states}); raise explain.collected_frames for more")  # fmt: skip
+    return frames[keep]
 
 
 def forward_chunks(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor):
@@ -509,7 +532,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
         dqn.requires_grad_(False)
         branch = load_branch(run.branch, dqn)
         env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
-        states = collect_dataset(dqn, env_cfg, e.states, e.epsilon, cfg.seed)
+        states = spread_states(dqn, env_cfg, e, cfg.seed)
         images, subgoals = states["image"], states["subgoal_features"]
         episodes[name] = states["collector", "traj_ids"].numpy()
         per_run[name] = faithfulness_of_run(dqn, branch, images, subgoals, cfg, env_cfg)

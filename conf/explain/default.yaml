@@ -1,5 +1,7 @@
 # Explanation quality (python -m abn_torchrl.explain; see docs/explain.md).
-states: 1000               # held-out states per DQN, visited by running it (at most 500 or a multiple of 500)
+states: 1000               # held-out states per DQN, visited by running it
+max_states_per_episode: 40 # at most this many of one episode, evenly spaced (a greedy loop is one long episode)
+collected_frames: 4000     # consecutive frames run to pick them from (at most 500 or a multiple of 500)
 epsilon: 0.05              # random actions while visiting them, for coverage (the DQN's greedy action is explained)
 methods: [attention, attention_action, visual_backprop, grad_cam, smoothgrad, integrated_gradients, perturbation, edges, random]
 step: 128                  # pixels moved per deletion / insertion step (of 64 x 64 = 4096: 32 steps)

@@ -16,6 +16,7 @@ distill:
   milestones: [10, 15]
 explain:
   states: 300
+  collected_frames: 1500
   bootstrap: 1000
   smoothgrad_samples: 8
   ig_steps: 16

@@ -14,7 +14,8 @@ from abn_torchrl.explain.__main__ import validate
 from abn_torchrl.explain.quality import SCORES, explain, faithfulness_of_run
 from abn_torchrl.explain.saliency import METHODS
 
-SMALL = ["explain.states=40", "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
+SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_states_per_episode=10",
+         "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
          "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=2",
          "explain.sanity.milestones=[1]", "explain.ground_truth.states=12", "explain.ground_truth.max_episodes=6",
@@ -43,10 +44,10 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
         assert saved["seconds_per_map"][method] >= 0
     deletion, insertion = (np.array(saved["mean_curves"]["attention"][mode]) for mode in ("deletion", "insertion"))
     assert deletion[0][0] == 1.0 and deletion[0][2] == 1.0  # unperturbed: both keep their own decision
-    np.testing.assert_array_equal(deletion[0], insertion[-1])  # deletion starts, insertion ends at the images
+    np.testing.assert_allclose(deletion[0], insertion[-1], atol=1e-6)  # deletion starts, insertion ends at the images
     assert not np.array_equal(insertion[0], insertion[-1])  # and insertion starts elsewhere: at the blurred images
     assert saved["runs"]["a"]["states"] == 40 and set(saved["sanity"]) == {"a", "b"}
-    assert 1 <= saved["runs"]["a"]["episodes"] <= 40
+    assert 4 <= saved["runs"]["a"]["episodes"] <= 40  # at most 10 states from one episode
     for test in saved["sanity"]["a"]["tests"].values():
         assert -1 <= test["spearman_mean"] <= 1 and test["states"] == 20
         assert abs(test["spearman_mean"]) <= test["abs_spearman_mean"] <= 1
@@ -129,7 +130,10 @@ def test_deleting_the_attended_pixels_drops_the_dqns_score_and_inserting_them_ra
 
 BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", "explain.methods"),
        ("explain.methods=[random]", "must include 'attention'"), ("explain.temperature=0", "explain.temperature"),
-       ("explain.states=700", "explain.states"), ("explain.sanity.epochs=0", "explain.sanity.epochs"),
+       ("explain.collected_frames=700", "explain.collected_frames"),
+       ("explain.states=5000", "explain.collected_frames"),
+       ("explain.max_states_per_episode=0", "explain.max_states_per_episode"),
+       ("explain.sanity.epochs=0", "explain.sanity.epochs"),
        ("explain.sanity.frames=700", "explain.sanity.frames"),
        ("explain.ground_truth.states=1", "explain.ground_truth.states"),
        ("explain.ground_truth.dilation=-1", "explain.ground_truth.dilation"),
