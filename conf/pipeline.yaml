@@ -28,7 +28,7 @@ evaluate:
 real_proxy:
   segnet: null               # train a quick SegNet in the run; checkpoints/segnet.pt uses the committed one
 tour:
-  layouts: [living_room, living_dining, bedroom_corridor]
+  layouts: ${homes.seen}     # the seen homes
   seeds: [0, 1]              # one follower episode per layout and seed
   image_size: 96             # ego views rendered for the figures
   frames_in_strip: 6
