@@ -1,0 +1,4 @@
+- checkpoint=/work/runs/v10_depth/checkpoints/best.pt
+- trials=50
+- columns=[seen,unseen]
+- baselines=[]
