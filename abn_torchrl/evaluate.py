@@ -21,7 +21,6 @@ from pathlib import Path
 import hydra
 import numpy as np
 import torch
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, ListConfig, OmegaConf
 from tqdm import tqdm
 
@@ -56,19 +55,18 @@ TASK_KEYS = ("clutter", "subgoal_track_radius")
 
 
 def env_overrides(cfg: DictConfig) -> dict:
-    """The ``env.*`` keys to apply over a checkpoint's env config: the task (``TASK_KEYS``, so every
-    row meets the same clutter) and those given on the command line, with their composed values;
-    keys that change what the network reads are refused."""
-    keys = []
-    for item in HydraConfig.get().overrides.task:
-        key = item.lstrip("+").partition("=")[0]
-        if key.startswith("env."):
-            keys.append(key.removeprefix("env.").split(".")[0])
-    fixed = sorted(set(keys) & set(NETWORK_INPUT_KEYS))
+    """The ``env`` keys to apply over a checkpoint's env config: the task (``TASK_KEYS`` of this app's
+    ``env``, so every row meets the same clutter), then ``env_overrides``. Keys that change what the
+    network reads, and the look (the columns pick it), are refused."""
+    extra = OmegaConf.to_container(cfg.env_overrides, resolve=True) if cfg.env_overrides else {}
+    fixed = sorted(set(extra) & {*NETWORK_INPUT_KEYS, "appearance"})
     if fixed:
-        raise ConfigError(f"env.{fixed[0]} is fixed by the checkpoint the network was trained with; do not override it")
+        why = (
+            "the columns pick the look" if fixed[0] == "appearance" else "the checkpoint's network was trained with it"
+        )
+        raise ConfigError(f"env_overrides.{fixed[0]} cannot be overridden: {why}")  # fmt: skip
     env = OmegaConf.to_container(cfg.env, resolve=True)
-    return {key: env[key] for key in dict.fromkeys([*TASK_KEYS, *keys])}
+    return {key: env[key] for key in TASK_KEYS} | extra
 
 
 def agent_name(path: str | Path) -> str:
@@ -267,7 +265,7 @@ def validate(cfg: DictConfig) -> None:
     require_positive_int(cfg.torch_threads, "torch_threads")
     if isinstance(cfg.seed, bool) or not isinstance(cfg.seed, int) or cfg.seed < 0:
         raise ConfigError(f"seed must be a non-negative integer, got {cfg.seed!r}")
-    columns = require_choices(columns_of(cfg), COLUMNS, "columns (or env.appearance)")
+    columns = require_choices(cfg.columns, COLUMNS, "columns")
     if cfg.baselines:
         require_choices(cfg.baselines, BASELINES, "baselines")
     validate_homes(cfg.homes)
@@ -313,26 +311,15 @@ def checkpoints_of(cfg: DictConfig) -> list[str]:
     return [str(p) for p in cfg.checkpoint] if isinstance(cfg.checkpoint, ListConfig) else [str(cfg.checkpoint)]
 
 
-def columns_of(cfg: DictConfig) -> list[str]:
-    """``columns``, or the ones ``env.appearance=sim|real`` names on the command line (sim: the
-    seen and unseen homes; real: the real proxy)."""
-    appearance = env_overrides(cfg).get("appearance")
-    if appearance is None:
-        return list(cfg.columns)
-    if appearance == "sim":
-        return [c for c in cfg.columns if c != "real"]
-    return ["real"] if appearance == "real" else [appearance]
-
-
 def run(cfg: DictConfig, run_dir: Path) -> str:
     torch.set_num_threads(cfg.torch_threads)
-    overrides = {k: v for k, v in env_overrides(cfg).items() if k != "appearance"}
+    overrides = env_overrides(cfg)
     real_proxy = OmegaConf.to_container(cfg.real_proxy, resolve=True)
     homes = OmegaConf.to_container(cfg.homes, resolve=True)
     reliance = OmegaConf.to_container(cfg.reliance, resolve=True)
     plots = cfg.trajectory_plots_per_layout
     results = []
-    for column in columns_of(cfg):
+    for column in cfg.columns:
         for path in checkpoints_of(cfg):
             results.append(evaluate_checkpoint(path, column, cfg.trials, cfg.seed, plots, run_dir, homes, overrides,
                                                real_proxy, reliance if column == "seen" else None))  # fmt: skip

@@ -1,7 +1,7 @@
-# python -m abn_torchrl.evaluate checkpoint=PATH [trials=50] [seed=S] [columns=[seen,unseen,real]] [env.appearance=sim|real]
-# Each checkpoint runs in its own env config (any env.* override on the command line replaces that key)
-# in the seen and the unseen homes (conf/homes), and in the real proxy (conf/real_proxy: held-out look,
-# layout shifts, noisy sensors, SegNet semantics) in the seen homes.
+# python -m abn_torchrl.evaluate checkpoint=PATH [trials=50] [seed=S] [columns=[seen,unseen,real]] [+env_overrides.KEY=V]
+# Each checkpoint runs in its own env config, with the task of env (env.clutter, env.subgoal_track_radius)
+# and env_overrides set over it, in the seen and the unseen homes (conf/homes), and in the real proxy
+# (conf/real_proxy: held-out look, layout shifts, noisy sensors, SegNet semantics) in the seen homes.
 defaults:
   - env: default
   - real_proxy: default
@@ -11,8 +11,9 @@ defaults:
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
 baselines: [follower, oracle]  # rows without a checkpoint or camera: follower = the scripted sub-goal follower
                                # (the paper's map alone); oracle = plans on the true map, clutter included (upper bound)
-columns: [seen, unseen, real]  # seen / unseen homes in the sim look; real: the real proxy in the seen homes.
-                             # env.appearance=sim picks [seen, unseen], env.appearance=real picks [real]
+columns: [seen, unseen, real]  # seen / unseen homes in the sim look; real: the real proxy in the seen homes
+env_overrides: {}            # env keys set over every checkpoint's own env config and the baselines' (e.g.
+                             # +env_overrides.max_steps=500); the keys the network reads, and the look, are refused
 reliance:                    # camera reliance, on the seen column's trials: of the states with clutter in view
   max_distance_m: 1.5        # nearer than this, the share whose greedy action changes when the same pose
   min_pixels: 8              # is rendered without the clutter

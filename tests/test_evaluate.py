@@ -11,12 +11,11 @@ import sys
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
-from hydra.core.hydra_config import HydraConfig
 from omegaconf import OmegaConf
 
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.evaluate import (
-    columns_of,
+    env_overrides,
     evaluate_baseline,
     evaluate_checkpoint,
     evaluate_policy,
@@ -103,19 +102,18 @@ def test_camera_reliance_is_zero_for_a_policy_that_never_looks(tmp_path):
 
 
 def configured(*overrides: str):
-    """The evaluate config the command line ``overrides`` would give, with Hydra's runtime set as in the app."""
+    """The evaluate config the command line ``overrides`` would give."""
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=list(overrides), return_hydra_config=True)
-    HydraConfig.instance().set_config(cfg)
-    return cfg
+        return compose(config_name="evaluate", overrides=list(overrides))
 
 
 @pytest.mark.parametrize(
     ("override", "message"),
     [
-        ("env.input=depth", "env.input is fixed by the checkpoint"),
-        ("env.appearance=cartoon", "columns (or env.appearance)"),
-        ("columns=[seen,lab]", "columns (or env.appearance)"),
+        ("+env_overrides.input=depth", "env_overrides.input cannot be overridden: the checkpoint's network"),
+        ("+env_overrides.appearance=real", "env_overrides.appearance cannot be overridden: the columns pick"),
+        ("+env_overrides.max_stepz=9", "env: HomeNavConfig.__init__() got an unexpected keyword argument 'max_stepz'"),
+        ("columns=[seen,lab]", "columns: unknown or empty ['lab']"),
         ("baselines=[psychic]", "baselines: unknown or empty ['psychic']"),
         ("homes.unseen=[living_room]", "homes.unseen: "),
         ("homes.seen=[nowhere]", "homes.seen: unknown layout 'nowhere'"),
@@ -141,12 +139,10 @@ def test_trials_on_the_segnet_views_are_refused(tiny_dqn_run, tiny_segnet):
     validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"))  # just below
 
 
-@pytest.mark.parametrize(("overrides", "columns"), [([], ["seen", "unseen", "real"]),
-                                                    (["env.appearance=real"], ["real"]),
-                                                    (["env.appearance=sim"], ["seen", "unseen"]),
-                                                    (["columns=[seen]"], ["seen"])])  # fmt: skip
-def test_env_appearance_on_the_command_line_picks_one_column(overrides, columns):
-    assert columns_of(configured("checkpoint=checkpoints/dqn_semantic.pt", *overrides)) == columns
+def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env():
+    cfg = configured("checkpoint=checkpoints/dqn_semantic.pt", "+env_overrides.max_steps=7", "env.clutter.max_count=0")
+    assert env_overrides(cfg) == {"clutter": OmegaConf.to_container(cfg.env.clutter), "subgoal_track_radius": 0.0,
+                                  "max_steps": 7}  # fmt: skip
 
 
 def test_a_missing_checkpoint_is_one_clear_error(tmp_path):
