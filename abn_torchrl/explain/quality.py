@@ -39,7 +39,8 @@ from abn_torchrl.transforms.segmentation import class_image
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
 REFERENCE = "attention"
 TARGET_BASELINES = ("visual_backprop", "random")
-GROUND_TRUTH_BASELINES = ("random", "edges", "visual_backprop", "grad_cam")
+NEAREST_OBSTACLE = "nearest_obstacle"  # the ground truth's image prior (semantic and depth input)
+GROUND_TRUTH_BASELINES = ("random", "edges", NEAREST_OBSTACLE, "visual_backprop", "grad_cam")
 GROUND_TRUTH_SEED_OFFSET = 200_000  # the decisive states' episodes: after the study's states, before the sanity check's
 CHUNK = 64
 # causal curves: name -> (direction, substrate). "deletion" (to zeros) and "insertion" (from a blur) are
@@ -196,7 +197,9 @@ def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict
     """The decisive-obstacle states of one DQN, every method's maps on them, and their scores: the
     pointing game and mass ratio (:func:`~abn_torchrl.explain.ground_truth.score_methods`), and the
     deletion AUC by DQN probability with the counterfactual render as substrate (pixels are moved to
-    the same pose without the item: a deletion that stays in the input distribution)."""
+    the same pose without the item: a deletion that stays in the input distribution). For semantic
+    and depth input a model-free prior joins the methods: the nearest obstacle's pixels
+    (:func:`~abn_torchrl.explain.paper_figures.nearest_obstacle_masks`)."""
     e, g = cfg.explain, cfg.explain.ground_truth
     truth = collect_decisive_states(dqn, env_cfg, g.states, cfg.seed + GROUND_TRUTH_SEED_OFFSET, epsilon=e.epsilon,
                                     max_distance_m=g.max_distance_m, min_pixels=g.min_pixels,
@@ -210,6 +213,9 @@ def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict
     for name in tqdm(e.methods, desc="ground truth: maps", unit="method"):
         method = make_saliency(name, dqn, branch, **method_options(e, cfg.seed))
         maps[name] = saliency_maps(method, truth.images, truth.subgoals)[0]
+    nearest = nearest_obstacle_masks(truth.images.numpy(), env_cfg)
+    if nearest is not None:  # a prior that never looks at the DQN: the decisive item is often the nearest obstacle
+        maps[NEAREST_OBSTACLE] = torch.from_numpy(nearest).float()
     scores = score_methods(maps, truth, REFERENCE, dilation=g.dilation, n_boot=e.bootstrap)
     score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), truth.images, truth.subgoals, e.temperature)
     for k, (name, method_maps) in enumerate(maps.items()):

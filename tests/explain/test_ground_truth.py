@@ -120,7 +120,8 @@ def test_every_method_is_scored_on_the_decisive_states_of_a_dqn(compose_config):
                                      "explain.ground_truth.max_episodes=20", "explain.epsilon=0.2"])  # fmt: skip
     net = centre_furniture_network()
     truth, maps, result = ground_truth_of_run(net, AttentionBranch(net.feature_channels).eval(), ENV, cfg)
-    assert result["counts"]["rows"] == len(truth) >= 8 and set(result["methods"]) == set(METHODS)
+    assert result["counts"]["rows"] == len(truth) >= 8
+    assert set(result["methods"]) == {*METHODS, "nearest_obstacle"}  # semantic input: the image prior joins
     assert all(m.shape == truth.masks.shape for m in maps.values())
     scores = result["methods"]
     # a map of what this network reads puts more than its even share of mass on the item; random does not
@@ -129,4 +130,4 @@ def test_every_method_is_scored_on_the_decisive_states_of_a_dqn(compose_config):
     # deletion falls faster than random's
     deletion = {m: scores[m]["deletion_to_counterfactual"]["mean"] for m in ("perturbation", "random")}
     assert deletion["perturbation"] < deletion["random"]
-    assert set(result["target"]) == {"random", "edges", "visual_backprop", "grad_cam"}
+    assert set(result["target"]) == {"random", "edges", "nearest_obstacle", "visual_backprop", "grad_cam"}

@@ -63,7 +63,7 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
         assert counts["decisive"] <= counts["with_clutter_in_view"] <= counts["visited"]
         assert counts["rows"] <= min(12, 4 * counts["episodes"])
         if counts["rows"] >= 2:
-            assert set(truth["methods"]) == set(METHODS)
+            assert set(truth["methods"]) == {*METHODS, "nearest_obstacle"}
             for method, scores in truth["methods"].items():
                 assert 0 <= scores["pointing"]["low"] <= scores["pointing"]["high"] <= 1
                 assert 0 <= scores["deletion_to_counterfactual"]["mean"] <= 1
