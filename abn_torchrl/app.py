@@ -11,7 +11,7 @@ from omegaconf import DictConfig
 
 from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.collectors import CollectorError
-from abn_torchrl.config import ConfigError
+from abn_torchrl.config import ConfigError, require_ordered_seeds
 
 
 def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Callable[[DictConfig, Path], Any]):
@@ -21,6 +21,8 @@ def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Calla
     file or worker, not a traceback, whether ``validate`` or the work finds it.
     """
     try:
+        if "seeds" in cfg:
+            require_ordered_seeds(cfg.seeds)
         validate(cfg)
     except ConfigError as err:
         raise SystemExit(f"config error: {err}") from None

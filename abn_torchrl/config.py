@@ -52,3 +52,16 @@ def require_disjoint_seeds(key: str, seeds: range, taken: Mapping[str, range]) -
         if seeds.start < other.stop and other.start < seeds.stop:
             raise ConfigError(f"{key}: episode seeds [{seeds.start}, {seeds.stop}) overlap the seeds of {what} "
                               f"[{other.start}, {other.stop}); choose {key} outside that range")  # fmt: skip
+
+
+def require_ordered_seeds(seeds: Mapping[str, Any]) -> None:
+    """The ``seeds`` group: non-negative integers, strictly increasing in the group's order, so that every
+    stage's episodes start past the previous stage's."""
+    previous = None
+    for key, value in seeds.items():
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ConfigError(f"seeds.{key} must be a non-negative integer, got {value!r}")
+        if previous is not None and value <= seeds[previous]:
+            raise ConfigError(f"seeds.{key} ({value}) must be above seeds.{previous} ({seeds[previous]}): "
+                              "the stages' episode ranges must stay disjoint")  # fmt: skip
+        previous = key

@@ -94,8 +94,8 @@ def task_overrides(cfg: DictConfig) -> dict:
 
 def segnet_config(cfg: DictConfig) -> DictConfig:
     """The ``train_segnet`` config of the pipeline's SegNet stage."""
-    return OmegaConf.create({"env": cfg.env, "real_proxy": cfg.real_proxy, "segnet": cfg.segnet, "seed": cfg.seed,
-                             "torch_threads": cfg.train.torch_threads})  # fmt: skip
+    return OmegaConf.create({"env": cfg.env, "real_proxy": cfg.real_proxy, "segnet": cfg.segnet, "seeds": cfg.seeds,
+                             "seed": cfg.seed, "torch_threads": cfg.train.torch_threads})  # fmt: skip
 
 
 def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, run_dir: Path) -> None:

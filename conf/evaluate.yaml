@@ -3,6 +3,7 @@
 # and env_overrides set over it, in the seen and the unseen homes (conf/homes), and in the real proxy
 # (conf/real_proxy: held-out look, layout shifts, noisy sensors, SegNet semantics) in the seen homes.
 defaults:
+  - seeds: default           # every stage's episode seeds (conf/seeds)
   - env: default
   - real_proxy: default
   - homes: default
@@ -20,9 +21,8 @@ reliance:                    # camera reliance, on the seen column's trials: of 
 trials: 50                   # the paper's 50 simulated trials, per column
 real_trials_in_table: 10     # Table I's Real column counts the first 10 real-proxy trials (the paper's 10 real
                              # runs); navigation.md also gives every trial of both columns
-seed: 2000000                # held-out episode seeds seed, seed+1, ... (the same in both columns): disjoint from
-                             # training, from the training runs' periodic evaluation (eval_seed = 1000000) and from
-                             # the SegNet's views (>= 4000000)
+seed: ${seeds.navigation}    # held-out episode seeds seed, seed+1, ... (the same in both columns): disjoint from
+                             # training, the training runs' periodic evaluation and the SegNet's views (conf/seeds)
 trajectory_plots_per_layout: 2
 torch_threads: 1
 

@@ -1,6 +1,7 @@
 # python -m abn_torchrl.explain [runs=semantic] [preset=quick|paper]: how faithful each saliency
 # method is to the frozen DQN's decisions (deletion / insertion, intervals, sanity check).
 defaults:
+  - seeds: default           # every stage's episode seeds (conf/seeds)
   - explain: default
   - distill: default         # the sanity check retrains a branch with distill's optimiser settings
   - maps: default            # read only by distill's config check, which also covers the distill group
@@ -8,7 +9,7 @@ defaults:
   - _self_
   - preset: null
 
-seed: 5000000                # held-out episodes: disjoint from training, evaluation, distillation and SegNet seeds
+seed: ${seeds.explain}       # held-out episodes: disjoint from training, evaluation, distillation and SegNet seeds
 torch_threads: 1
 
 hydra:

@@ -1,5 +1,6 @@
 # python -m abn_torchrl.pipeline: every stage in order, results in one run folder.
 defaults:
+  - seeds: default           # every stage's episode seeds (conf/seeds)
   - env: default
   - model: qnet
   - train: dqn
@@ -12,16 +13,16 @@ defaults:
   - _self_
   - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
 
-seed: 0                      # training episode seeds (see train_dqn.yaml)
-eval_seed: 1000000           # the training run's periodic evaluation episodes
+seed: ${seeds.train}         # training episode seeds (see train_dqn.yaml)
+eval_seed: ${seeds.periodic_eval}  # the training run's periodic evaluation episodes
 resume: null
 dqn_checkpoint: null         # evaluate this checkpoint (e.g. checkpoints/dqn_semantic.pt) instead of training
-distill_seed: 3000000        # attention-branch dataset episodes
-explain_seed: 5000000        # held-out episodes of the explanation-quality stage (SegNet views use 4000000+)
+distill_seed: ${seeds.distill}  # attention-branch dataset episodes
+explain_seed: ${seeds.explain}  # held-out episodes of the explanation-quality stage
 evaluate:
   trials: 50                 # per column (sim and real proxy)
   real_trials_in_table: 10   # Table I's Real column: the first 10 real-proxy trials (the paper's 10 real runs)
-  seed: 2000000              # held-out navigation trials
+  seed: ${seeds.navigation}   # held-out navigation trials
   trajectory_plots_per_layout: 2
   baselines: [follower, oracle]  # camera-less rows in the seen and real columns (see evaluate.yaml)
   reliance: {max_distance_m: 1.5, min_pixels: 8}  # camera reliance on the seen trials (see evaluate.yaml)

@@ -1,13 +1,14 @@
 # python -m abn_torchrl.train_dqn: DQN training with torchrl collectors, checkpoints and resume.
 defaults:
+  - seeds: default           # every stage's episode seeds (conf/seeds)
   - env: default
   - model: qnet
   - train: dqn
   - _self_
   - preset: null             # preset=quick | paper (conf/preset/)
 
-seed: 0                      # training episodes use env seeds seed, seed+1, ... (one per worker)
-eval_seed: 1000000           # held-out evaluation episodes use eval_seed + i
+seed: ${seeds.train}         # training episodes use env seeds seed, seed+1, ... (one per worker)
+eval_seed: ${seeds.periodic_eval}  # held-out evaluation episodes use eval_seed + i
 resume: null                 # path of a checkpoint or run folder to continue
 
 hydra:

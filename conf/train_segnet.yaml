@@ -1,5 +1,6 @@
 # python -m abn_torchrl.train_segnet [segnet=quick] [segnet.epochs=N]: the real proxy's SegNet.
 defaults:
+  - seeds: default           # every stage's episode seeds (conf/seeds)
   - env: default             # the views' camera, layouts and image size (the DQN's: 64 px)
   - real_proxy: default      # ... in the held-out real look with its layout shifts
   - segnet: default

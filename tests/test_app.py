@@ -23,3 +23,28 @@ def test_a_config_error_is_one_line_wherever_it_is_found(where, tmp_path):
     validate, work = (fail, lambda *_: None) if where == "validate" else (lambda _: None, fail)
     with pytest.raises(SystemExit, match=r"^config error: real_proxy\.env\.appearance must be a held-out"):
         run_app(cfg, validate, work)
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("seeds.distill=1500000", r"seeds\.distill \(1500000\) must be above seeds\.navigation \(2000000\)"),
+        ("seeds.train=-1", r"seeds\.train must be a non-negative integer"),
+    ],
+)
+def test_overlapping_stage_seeds_are_refused_before_any_work(override, message, tmp_path):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="real_demo", overrides=[f"hydra.runtime.output_dir={tmp_path}", override],
+                      return_hydra_config=True)  # fmt: skip
+    HydraConfig.instance().set_config(cfg)
+    started = []
+    with pytest.raises(SystemExit, match=f"^config error: {message}"):
+        run_app(cfg, started.append, lambda *_: started.append("work"))
+    assert not started  # neither validate nor the work ran
+
+
+def test_every_app_takes_its_seeds_from_the_one_seeds_group():
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        shifted = {app: compose(config_name=app, overrides=["seeds.navigation=2500000", *extra])
+                   for app, extra in [("evaluate", ["checkpoint=x"]), ("real_demo", []), ("pipeline", [])]}  # fmt: skip
+    assert shifted["evaluate"].seed == shifted["real_demo"].seed == shifted["pipeline"].evaluate.seed == 2500000

@@ -3,8 +3,8 @@ channels: [16, 32, 64]       # encoder stage widths (3 max-pools: 64 px -> 8 px)
 convs_per_stage: 2           # conv-BN-ReLU blocks per stage
 train_images: 652            # the paper's 652 annotated images, rendered from the real proxy with labels
 val_images: 200              # held-out real-proxy views (other episodes); the same poses in sim give the sim score
-train_seed: 4000000          # episode seeds train_seed, +1, ...: disjoint from every DQN and navigation seed
-val_seed: 4100000
+train_seed: ${seeds.segnet_train}  # episode seeds train_seed, +1, ...: disjoint from every DQN and navigation seed
+val_seed: ${seeds.segnet_val}
 frame_stride: 3              # every 3rd pose of a follower trajectory
 yaw_jitter_deg: 20.0         # heading turned by up to +-20 deg from the follower's: views off the path too
 epochs: 40
