@@ -1,0 +1,3 @@
+- ~runs
+- +runs.v10_depth.dqn=/work/runs/v10_depth/checkpoints/best.pt
+- +runs.v10_depth.branch=/work/runs/distill_v10/checkpoints/attention_branch.pt

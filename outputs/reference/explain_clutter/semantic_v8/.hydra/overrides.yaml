@@ -1,0 +1,3 @@
+- ~runs
+- +runs.v8.dqn=/work/runs/v8_best.pt
+- +runs.v8.branch=/work/runs/distill_v8/checkpoints/attention_branch.pt
