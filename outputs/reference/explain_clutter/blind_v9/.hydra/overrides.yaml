@@ -1,0 +1,3 @@
+- ~runs
+- +runs.v9_blind.dqn=/work/runs/v9_blind/checkpoints/dqn.pt
+- +runs.v9_blind.branch=/work/runs/distill_v9/checkpoints/attention_branch.pt
