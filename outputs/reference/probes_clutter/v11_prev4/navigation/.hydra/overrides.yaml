@@ -1,0 +1,4 @@
+- checkpoint=[/work/runs/v11_ckpts/v11_best.pt,/work/runs/v11_ckpts/v11_last.pt]
+- trials=50
+- columns=[seen,unseen]
+- baselines=[]
