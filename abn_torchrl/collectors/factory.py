@@ -171,9 +171,23 @@ def _release(group, shutdown_ray: bool) -> None:
         ray.shutdown()
 
 
+def dead_workers(collector: BaseCollector) -> list[int]:
+    """Indices of the collector's worker processes known to have exited (a process torchrl has already
+    closed cannot be asked and is left out)."""
+    dead = []
+    for i, proc in enumerate(getattr(collector, "procs", None) or []):
+        try:
+            if not proc.is_alive():
+                dead.append(i)
+        except ValueError:  # closed
+            continue
+    return dead
+
+
 def collect(collector: BaseCollector) -> Iterator[TensorDictBase]:
     """``collector``'s batches; a failure inside it (torchrl's "process failed" for a dead worker process,
-    Ray's actor errors, a worker that stops answering) is a :class:`CollectorError`."""
+    Ray's actor errors, a worker that stops answering) is a :class:`CollectorError` naming the worker
+    processes that are no longer alive."""
     batches = iter(collector)
     while True:
         try:
@@ -181,7 +195,9 @@ def collect(collector: BaseCollector) -> Iterator[TensorDictBase]:
         except StopIteration:
             return
         except Exception as err:
-            raise CollectorError(f"the collector failed: {type(err).__name__}: {err}") from err
+            dead = [f"worker {i} is not running" for i in dead_workers(collector)]
+            where = f" ({', '.join(dead)})" if dead else ""
+            raise CollectorError(f"the collector failed{where}: {type(err).__name__}: {err}") from err
         yield batch
 
 
