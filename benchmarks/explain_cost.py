@@ -54,6 +54,7 @@ def main() -> None:
     else:
         dqn, channels, size = NavQNetwork(3, channels=(16, 32, 32), hidden=128).eval(), 3, 64
         branch = AttentionBranch(dqn.feature_channels).eval()
+    scalars = dqn.subgoal_maps.conv.in_channels  # the sub-goal vector's length (5 with the previous action)
     plain, explained = make_q_actor(dqn).eval(), make_explained_policy(dqn, branch)
     unfused = TensorDictModule(ExplainedQNetwork(dqn, branch.eval()), in_keys=["image", "subgoal_features"],
                                out_keys=EXPLAINED_OUT_KEYS).eval()  # fmt: skip
@@ -61,7 +62,7 @@ def main() -> None:
     with torch.no_grad():
         for batch in (1, 64):
             data = TensorDict({"image": torch.rand(batch, channels, size, size),
-                               "subgoal_features": torch.rand(batch, 2)}, [batch])  # fmt: skip
+                               "subgoal_features": torch.rand(batch, scalars)}, [batch])  # fmt: skip
             t_plain = median_ms(lambda d=data: plain(d.clone()), args.repeats)
             t_explained = median_ms(lambda d=data: explained(d.clone()), args.repeats)
             t_unfused = median_ms(lambda d=data: unfused(d.clone()), args.repeats)
@@ -80,7 +81,7 @@ def main() -> None:
         method = make_saliency(name, dqn, branch)
         cells = []
         for batch in (1, 64):
-            images, subgoals = torch.rand(batch, channels, size, size), torch.rand(batch, 2)
+            images, subgoals = torch.rand(batch, channels, size, size), torch.rand(batch, scalars)
             repeats = max(3, args.repeats // (20 if name in SLOW else 1))
             t = median_ms(lambda i=images, s=subgoals, m=method: m(i, s), repeats)
             cells += [f"{t:.3f}", f"{t / plain_ms[batch]:.1f}"]
