@@ -1,11 +1,14 @@
 """Explanation quality: how faithful each saliency method is to the frozen DQN, with statistics and tables.
 
-For every (DQN, attention branch) pair in ``runs``: visit held-out states with the DQN -> compute
-each method's map of the DQN's greedy action -> deletion and insertion curves scored by the frozen
-DQN (accuracy and RISE's probability) and by the branch's own output -> AUCs with bootstrap
-intervals that resample whole episodes within each run, paired tests against the attention map,
-pooled over the runs, per run, and their spread across runs -> the model-randomisation sanity
-check -> ``explain.json``, ``auc.md``, curve plots and map grids (:func:`explain`, the stage that
+For every (DQN, attention branch) pair in ``runs``: visit held-out states with the DQN (spread over
+episodes) -> compute each method's map of the DQN's greedy action -> deletion (to zeros, a blur and,
+for semantic input, the floor class) and insertion curves scored by the frozen DQN (accuracy and
+RISE's probability) and by the branch's own output -> AUCs with bootstrap intervals that resample
+whole episodes within each run, paired tests against the attention map, pooled over the runs, per
+run, and their spread across runs -> the ground truth of decisive clutter items
+(:mod:`~abn_torchrl.explain.ground_truth`) -> the paper's Fig. 4 and 5 as numbers
+(:mod:`~abn_torchrl.explain.paper_figures`) -> the model-randomisation sanity check ->
+``explain.json``, ``auc.md``, curve plots and map grids (:func:`explain`, the stage that
 ``python -m abn_torchrl.explain`` and the pipeline run).
 """
 
