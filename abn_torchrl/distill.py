@@ -9,13 +9,12 @@ branch checkpoint, ``distill.json`` and the map figures under ``maps/``.
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import hydra
 import torch
 from omegaconf import DictConfig, OmegaConf
-from tensordict import TensorDict, TensorDictBase
+from tensordict import TensorDictBase
 from torchrl.record import CSVLogger
 
 from abn_torchrl.agents import load_dqn_network
@@ -33,9 +32,9 @@ from abn_torchrl.distillation import (
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
 from abn_torchrl.explain.figures import save_per_action_average, save_rollout_gif, save_subgoal_sweep
-from abn_torchrl.modules import AttentionBranch, NavQNetwork, make_explained_policy
+from abn_torchrl.explain.paper_figures import SWEEP_ANGLES, sweep_maps
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, make_explained_policy
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars
-from abn_torchrl.transforms import SubgoalEncoding
 
 
 def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, env_cfg: dict, cfg: DictConfig,
@@ -48,22 +47,14 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
     per_action = save_per_action_average(maps_dir / "per_action_average.png", out["image"].numpy(),
                                          out["attention_map"].numpy(), out["action"].numpy(), input_type)  # fmt: skip
 
-    encode = SubgoalEncoding(env_cfg.get("subgoal_max_distance", 2.0))
-    labels = ["angle 0 (ahead)", "+pi/4 (front left)", "-pi/4 (front right)"]
-    angles = [0.0, math.pi / 4, -math.pi / 4]
     picks = sweep_picks(val["collector", "traj_ids"], cfg.maps.sweep_images)
-    images, kept = val["image"][picks], val["subgoal_features"][picks, 2:]  # kept: e.g. the previous action
-    sweeps, sweep_actions = [], []
-    with torch.no_grad():
-        for angle in angles:
-            raw = torch.tensor([angle, cfg.maps.sweep_distance_m]).expand(len(images), 2)
-            encoded = encode(TensorDict({"subgoal": raw}, [len(images)]))["subgoal_features"]
-            encoded = torch.cat([encoded, kept], dim=-1)
-            result = policy(TensorDict({"image": images, "subgoal_features": encoded}, [len(images)]))
-            sweeps.append(result["attention_map"])
-            sweep_actions.append(result["action"])
-    save_subgoal_sweep(maps_dir / "subgoal_sweep.png", images.numpy(), torch.stack(sweeps, 1).numpy(),
-                       labels, torch.stack(sweep_actions, 1).numpy(), input_type)  # fmt: skip
+    images = val["image"][picks]
+    maps, actions = sweep_maps(ExplainedQNetwork(dqn, branch, cfg.distill.map_variant).eval(), images,
+                               val["subgoal_features"][picks], cfg.maps.sweep_distance_m,
+                               env_cfg.get("subgoal_max_distance", 2.0))  # fmt: skip
+    labels = [f"sub-goal {label}" for label in SWEEP_ANGLES]
+    save_subgoal_sweep(maps_dir / "subgoal_sweep.png", images.numpy(), torch.stack(list(maps.values()), 1).numpy(),
+                       labels, torch.stack(list(actions.values()), 1).numpy(), input_type)  # fmt: skip
 
     for i, layout_name in enumerate(env_cfg["layout"]):
         env = make_env(env_cfg | {"max_steps": cfg.maps.gif_max_steps, "layout": [layout_name]})

@@ -77,23 +77,31 @@ def thirds_by_action(maps: np.ndarray, actions: np.ndarray, sides: np.ndarray | 
 
 
 @torch.no_grad()
-def subgoal_sweep(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor, distance_m: float,
-                  max_distance: float = 2.0) -> dict:  # fmt: skip
-    """Fig. 5 as numbers: the attention maps of the same images with the sub-goal at 0 and +-pi/4
-    (``distance_m`` away; the rest of the sub-goal vector, e.g. the previous action, kept). Per angle
-    pair: the mean absolute map difference relative to the mean map value at angle 0, the change of
-    the left- and right-third mass shares, and how often the greedy action differs."""
+def sweep_maps(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor, distance_m: float,
+               max_distance: float = 2.0) -> tuple[dict[str, torch.Tensor], dict[str, torch.Tensor]]:  # fmt: skip
+    """The attention maps and greedy actions of the same images with the sub-goal at each of
+    :data:`SWEEP_ANGLES`, ``distance_m`` away (the rest of the sub-goal vector, e.g. the previous
+    action, kept): the paper's Fig. 5."""
     encode = SubgoalEncoding(max_distance)
     maps, actions = {}, {}
     for label, angle in SWEEP_ANGLES.items():
         raw = torch.tensor([angle, distance_m]).expand(len(images), 2)
         encoded = encode(TensorDict({"subgoal": raw}, [len(images)]))["subgoal_features"]
-        q, action, *_, upsampled = model(images, torch.cat([encoded, subgoals[:, 2:]], dim=-1))
-        maps[label], actions[label] = upsampled.numpy(), action.numpy()
+        _, actions[label], *_, maps[label] = model(images, torch.cat([encoded, subgoals[:, 2:]], dim=-1))
+    return maps, actions
+
+
+def subgoal_sweep(model: ExplainedQNetwork, images: torch.Tensor, subgoals: torch.Tensor, distance_m: float,
+                  max_distance: float = 2.0) -> dict:  # fmt: skip
+    """Fig. 5 as numbers (:func:`sweep_maps`). Per angle against 0: the mean absolute map difference
+    relative to the mean map value at angle 0, the change of the left- and right-third mass shares,
+    and how often the greedy action differs."""
+    maps, actions = sweep_maps(model, images, subgoals, distance_m, max_distance)
+    maps = {label: m.numpy() for label, m in maps.items()}
     reference, scale = maps["0"], float(np.abs(maps["0"]).mean()) or 1.0
     thirds = {label: thirds_mass(m).mean(0) for label, m in maps.items()}
     return {label: {"relative_mean_abs_difference": float(np.abs(maps[label] - reference).mean() / scale),
                     "left_share_change": float(thirds[label][0] - thirds["0"][0]),
                     "right_share_change": float(thirds[label][2] - thirds["0"][2]),
-                    "action_changed": float((actions[label] != actions["0"]).mean())}
+                    "action_changed": float((actions[label] != actions["0"]).float().mean())}
             for label in SWEEP_ANGLES if label != "0"}  # fmt: skip

@@ -15,10 +15,11 @@ import itertools
 import math
 from collections.abc import Callable
 
+import numpy as np
 import torch
 import torch.nn.functional as F
 from captum.attr import IntegratedGradients, LayerAttribution, LayerGradCam, NoiseTunnel, Saliency
-from scipy.ndimage import gaussian_filter
+from scipy.ndimage import gaussian_filter, sobel
 
 from abn_torchrl.explain.visual_backprop import VisualBackProp
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
@@ -130,17 +131,13 @@ def perturbation_saliency(dqn: NavQNetwork, sigma: float, stride: int, blur_sigm
 
 
 def edge_saliency(sigma: float = 1.0) -> SaliencyFn:
-    """The input's Sobel gradient magnitude summed over channels, blurred by ``sigma`` px: where the
-    image changes (class boundaries, object outlines), whatever the DQN does."""
-    sobel = torch.tensor([[-1.0, 0.0, 1.0], [-2.0, 0.0, 2.0], [-1.0, 0.0, 1.0]])
-    kernels = torch.stack([sobel, sobel.T])[:, None]
+    """The input's Sobel gradient magnitude (``scipy.ndimage.sobel``) summed over channels, blurred by
+    ``sigma`` px: where the image changes (class boundaries, object outlines), whatever the DQN does."""
 
     def saliency(images: torch.Tensor, subgoals: torch.Tensor) -> torch.Tensor:
-        n, c, h, w = images.shape
-        padded = F.pad(images.reshape(n * c, 1, h, w), (1, 1, 1, 1), mode="replicate")
-        gradients = F.conv2d(padded, kernels.to(images)).reshape(n, c, 2, h, w)
-        magnitude = gradients.pow(2).sum(2).sqrt().sum(1)
-        return gaussian_blur(magnitude[:, None], sigma)[:, 0]
+        x = images.detach().cpu().numpy()
+        magnitude = np.hypot(sobel(x, axis=-1, mode="nearest"), sobel(x, axis=-2, mode="nearest")).sum(1)
+        return gaussian_blur(torch.from_numpy(magnitude[:, None]).to(images), sigma)[:, 0]
 
     return saliency
 
