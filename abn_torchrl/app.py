@@ -11,19 +11,27 @@ from omegaconf import DictConfig
 
 from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.collectors import CollectorError
-from abn_torchrl.config import ConfigError, require_ordered_seeds
+from abn_torchrl.config import ConfigError
+from abn_torchrl.schemas import GROUP_SCHEMAS, checked
+
+
+def check_config(cfg: DictConfig, validate: Callable[[DictConfig], None]) -> None:
+    """Every config group against its schema (``abn_torchrl.schemas``), then the app's ``validate`` for
+    what needs its own keys, more than one group or a checkpoint; a :class:`ConfigError` names the key."""
+    for group, schema in GROUP_SCHEMAS.items():
+        if group in cfg:
+            checked(schema, cfg[group], group)
+    validate(cfg)
 
 
 def run_app(cfg: DictConfig, validate: Callable[[DictConfig], None], work: Callable[[DictConfig, Path], Any]):
-    """``validate(cfg)``, then ``work(cfg, run_dir)`` in Hydra's run folder; returns (result, run_dir).
+    """:func:`check_config`, then ``work(cfg, run_dir)`` in Hydra's run folder; returns (result, run_dir).
 
     A bad config or checkpoint, or a dead collector worker, ends the app with one line naming the key,
     file or worker, not a traceback, whether ``validate`` or the work finds it.
     """
     try:
-        if "seeds" in cfg:
-            require_ordered_seeds(cfg.seeds)
-        validate(cfg)
+        check_config(cfg, validate)
     except ConfigError as err:
         raise SystemExit(f"config error: {err}") from None
     run_dir = Path(HydraConfig.get().runtime.output_dir)

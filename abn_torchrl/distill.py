@@ -9,6 +9,7 @@ branch checkpoint, ``distill.json`` and the map figures under ``maps/``.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import hydra
@@ -21,12 +22,12 @@ from abn_torchrl.agents import load_dqn_network
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import save_checkpoint
+from abn_torchrl.config import CONF_DIR, require_positive_int
 from abn_torchrl.distillation import (
     collect_dataset,
     split_by_episode,
     sweep_picks,
     train_branch,
-    validate_settings,
     validation_metrics,
 )
 from abn_torchrl.envs import make_env
@@ -37,7 +38,23 @@ from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork,
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars
 
 
-def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, env_cfg: dict, cfg: DictConfig,
+@dataclass
+class DistillJob:
+    """What a distillation reads: the DQN, the ``distill`` and ``maps`` groups, and the seed of the episodes,
+    random actions, split and branch init (the app's config, or the pipeline's sub-trees)."""
+
+    dqn_checkpoint: str
+    distill: DictConfig
+    maps: DictConfig
+    seed: int
+    torch_threads: int = 1
+
+    @classmethod
+    def from_config(cls, cfg: DictConfig) -> DistillJob:
+        return cls(str(cfg.dqn_checkpoint), cfg.distill, cfg.maps, cfg.seed, cfg.torch_threads)
+
+
+def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, env_cfg: dict, cfg: DistillJob,
                run_dir: Path) -> dict:  # fmt: skip
     """Per-action averages, the sub-goal sweep and a rollout GIF per layout under ``run_dir/maps``."""
     maps_dir, input_type = run_dir / "maps", env_cfg["input"]
@@ -69,7 +86,7 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
     return per_action
 
 
-def distill(cfg: DictConfig, run_dir: Path) -> dict:
+def distill(cfg: DistillJob, run_dir: Path) -> dict:
     """Distil a branch on ``cfg.dqn_checkpoint`` into ``run_dir``; returns what ``distill.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
     dqn, train_cfg = load_dqn_network(cfg.dqn_checkpoint)
@@ -83,7 +100,9 @@ def distill(cfg: DictConfig, run_dir: Path) -> dict:
                          ["train_loss", "val_agreement", "lr"], title="attention branch", x_label="epoch")  # fmt: skip
     save_checkpoint(run_dir / "checkpoints" / "attention_branch.pt", {
         "kind": "attention_branch", "branch": branch.state_dict(), "hidden": list(cfg.distill.hidden),
-        "dqn_checkpoint": str(cfg.dqn_checkpoint), "config": OmegaConf.to_container(cfg, resolve=True),
+        "dqn_checkpoint": cfg.dqn_checkpoint, "config": {"distill": OmegaConf.to_container(cfg.distill, resolve=True),
+                                                         "maps": OmegaConf.to_container(cfg.maps, resolve=True),
+                                                         "seed": cfg.seed},
     })  # fmt: skip
     result = {"dqn_checkpoint": str(cfg.dqn_checkpoint), "input": env_cfg["input"], "train_states": len(train),
               "validation": validation_metrics(branch, val), "history": history}  # fmt: skip
@@ -92,9 +111,14 @@ def distill(cfg: DictConfig, run_dir: Path) -> dict:
     return result
 
 
-@hydra.main(config_path="../conf", config_name="distill", version_base="1.3")
+def validate(cfg: DictConfig) -> None:
+    """The app's own keys (the ``distill`` and ``maps`` groups have their schemas)."""
+    require_positive_int(cfg.torch_threads, "torch_threads")
+
+
+@hydra.main(config_path=str(CONF_DIR), config_name="distill", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    result, run_dir = run_app(cfg, validate_settings, distill)
+    result, run_dir = run_app(cfg, validate, lambda cfg, run_dir: distill(DistillJob.from_config(cfg), run_dir))
     v = result["validation"]
     print(f"validation agreement with the DQN {v['agreement']:.3f} on {v['states']} states; results in {run_dir}")
 

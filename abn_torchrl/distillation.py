@@ -17,33 +17,12 @@ from torchrl.modules import EGreedyModule
 from torchrl.record.loggers import Logger
 from tqdm import tqdm
 
-from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.core import ACTION_NAMES
-from abn_torchrl.modules import MAP_VARIANTS, AttentionBranch, NavQNetwork, make_q_actor
+from abn_torchrl.modules import AttentionBranch, NavQNetwork, make_q_actor
 from abn_torchrl.objectives import AttentionBranchLoss
 
 DATASET_KEYS = ["image", "subgoal_features", "action_value", ("collector", "traj_ids")]
-
-
-def validate_settings(cfg: DictConfig) -> None:
-    """Check the ``distill`` and ``maps`` groups (of the distill app, the explain app and the pipeline)."""
-    d = cfg.distill
-    for key in ("epochs", "batch_size"):
-        require_positive_int(d[key], f"distill.{key}")
-    require_collected_frames(d.frames, "distill.frames")
-    for width in d.hidden:
-        require_positive_int(width, "distill.hidden")
-    require_positive_int(cfg.maps.gif_max_steps, "maps.gif_max_steps")
-    for key in ("lr", "momentum"):
-        if not d[key] > 0:
-            raise ConfigError(f"distill.{key} must be positive, got {d[key]!r}")
-    if not 0 < d.val_fraction < 1:
-        raise ConfigError(f"distill.val_fraction must be in (0, 1), got {d.val_fraction}")
-    if not 0 <= d.epsilon <= 1:
-        raise ConfigError(f"distill.epsilon must be in [0, 1], got {d.epsilon}")
-    require_choices([d.map_variant], MAP_VARIANTS, "distill.map_variant")
-    require_positive_int(cfg.maps.sweep_images, "maps.sweep_images")
 
 
 def collect_dataset(dqn: NavQNetwork, env_cfg: dict, frames: int, epsilon: float, seed: int) -> TensorDictBase:

@@ -28,6 +28,7 @@ from abn_torchrl.agents import checked_load, load_dqn, load_segnet, training_see
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.config import (
+    CONF_DIR,
     ConfigError,
     require_choices,
     require_disjoint_seeds,
@@ -41,8 +42,7 @@ from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
 from abn_torchrl.record import save_reliance_figure
 from abn_torchrl.scene import save_topdown
-from abn_torchrl.scene.homes import load_homes
-from abn_torchrl.scene.layout import LayoutError, resolve_scene_path
+from abn_torchrl.scene.layout import resolve_scene_path
 
 INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation", "blind": "Blind (no camera)"}
 # what the network was trained to read: an evaluation may not change these
@@ -70,13 +70,15 @@ def env_overrides(cfg: DictConfig) -> dict:
 
 
 def agent_name(path: str | Path) -> str:
-    """A short name for a checkpoint: its file stem (``checkpoints/dqn_rgb.pt`` -> ``dqn_rgb``), or the run
-    folder's name for a training run's own ``<run>/checkpoints/{dqn,best}.pt`` and for a run folder."""
+    """A short name for a checkpoint: its file stem (``checkpoints/dqn_rgb.pt`` -> ``dqn_rgb``), or for a
+    training run's own checkpoints the run folder's name: ``<run>`` for the last one (``dqn.pt``, and the
+    run folder itself), ``<run>_best`` for ``best.pt``, so both fit in one table."""
     path = Path(path)
     if path.is_dir():
         return path.resolve().name
     if path.parent.name == "checkpoints" and path.stem in RUN_CHECKPOINTS:
-        return path.resolve().parent.parent.name
+        run = path.resolve().parent.parent.name
+        return f"{run}_best" if path.stem == "best" else run
     return path.stem
 
 
@@ -268,7 +270,6 @@ def validate(cfg: DictConfig) -> None:
     columns = require_choices(cfg.columns, COLUMNS, "columns")
     if cfg.baselines:
         require_choices(cfg.baselines, BASELINES, "baselines")
-    validate_homes(cfg.homes)
     for key in ("max_distance_m", "min_pixels"):
         if not require_number(cfg.reliance[key], f"reliance.{key}") > 0:
             raise ConfigError(f"reliance.{key} must be positive, got {cfg.reliance[key]!r}")
@@ -284,18 +285,6 @@ def validate(cfg: DictConfig) -> None:
     if "real" in columns:
         segnet_seeds = validate_real_proxy(cfg.real_proxy, agents)
         require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), segnet_seeds)
-
-
-def validate_homes(homes: DictConfig) -> None:
-    """``homes.seen`` and ``homes.unseen``: non-empty lists of loadable layouts."""
-    for key in ("seen", "unseen"):
-        if not isinstance(homes[key], ListConfig) or not homes[key]:
-            raise ConfigError(f"homes.{key} must be a non-empty list of layout names, got {homes[key]!r}")
-        for name in homes[key]:
-            try:
-                load_homes(name)
-            except LayoutError as err:
-                raise ConfigError(f"homes.{key}: {err}") from None
 
 
 def require_unseen(trained: list[str], unseen: list[str], path: str | Path) -> None:
@@ -329,7 +318,7 @@ def run(cfg: DictConfig, run_dir: Path) -> str:
     return write_navigation(results, run_dir, cfg.trials, cfg.seed, cfg.real_trials_in_table)
 
 
-@hydra.main(config_path="../conf", config_name="evaluate", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="evaluate", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     table, run_dir = run_app(cfg, validate, run)
     print(table + f"\nresults in {run_dir}")

@@ -30,9 +30,8 @@ from abn_torchrl.agents import checked_load, stored_config, training_seeds, vali
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import load_checkpoint
-from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
-from abn_torchrl.distill import distill
-from abn_torchrl.distillation import validate_settings as validate_distill
+from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_disjoint_seeds, require_positive_int
+from abn_torchrl.distill import DistillJob, distill
 from abn_torchrl.envs import BASELINES, HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses, trial_record
 from abn_torchrl.envs.factory import split_env_config
@@ -40,18 +39,16 @@ from abn_torchrl.evaluate import (
     TASK_KEYS,
     evaluate_baseline,
     evaluate_checkpoint,
-    validate_homes,
     write_navigation,
 )
-from abn_torchrl.explain.quality import explain
-from abn_torchrl.explain.quality import validate_settings as validate_explain_settings
-from abn_torchrl.real_demo import real_demo
+from abn_torchrl.explain.quality import ExplainJob, explain
+from abn_torchrl.real_demo import DemoJob, real_demo
 from abn_torchrl.record import write_run_page
 from abn_torchrl.scene import SENSORS, HomeRenderer, available_layouts, get_appearance, save_topdown
 from abn_torchrl.scene.ego_views import colorize_depth, colorize_semantic, save_ego_strip
 from abn_torchrl.train_dqn import train
 from abn_torchrl.train_dqn import validate as validate_training
-from abn_torchrl.train_segnet import data_env_config
+from abn_torchrl.train_segnet import SegNetJob, data_env_config
 from abn_torchrl.train_segnet import run as train_segnet
 from abn_torchrl.train_segnet import validate as validate_segnet
 
@@ -71,20 +68,17 @@ def validate(cfg: DictConfig) -> None:
     else:
         train_cfg = stored_config(checked_load("dqn_checkpoint", load_checkpoint, cfg.dqn_checkpoint, "dqn"))
         agent = "dqn_checkpoint"
-    validate_homes(cfg.homes)
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     require_positive_int(cfg.evaluate.real_trials_in_table, "evaluate.real_trials_in_table")
     planned_segnet = None
     if cfg.real_proxy.segnet is None:  # the quick SegNet trained in the run
-        validate_segnet(segnet_config(cfg))
-        planned_segnet = (split_env_config(data_env_config(segnet_config(cfg)))[0].image_size, view_seeds(cfg.segnet))
+        validate_segnet(segnet_job(cfg))
+        planned_segnet = (split_env_config(data_env_config(segnet_job(cfg)))[0].image_size, view_seeds(cfg.segnet))
     segnet_seeds = validate_real_proxy(cfg.real_proxy, {agent: train_cfg.env}, planned_segnet)
     e = cfg.evaluate
     require_disjoint_seeds(
         "evaluate.seed", range(e.seed, e.seed + e.trials), training_seeds(train_cfg, agent) | segnet_seeds
     )
-    validate_distill(cfg)
-    validate_explain_settings(cfg)
 
 
 def task_overrides(cfg: DictConfig) -> dict:
@@ -92,10 +86,9 @@ def task_overrides(cfg: DictConfig) -> dict:
     return {key: OmegaConf.to_container(cfg.env, resolve=True)[key] for key in TASK_KEYS}
 
 
-def segnet_config(cfg: DictConfig) -> DictConfig:
-    """The ``train_segnet`` config of the pipeline's SegNet stage."""
-    return OmegaConf.create({"env": cfg.env, "real_proxy": cfg.real_proxy, "segnet": cfg.segnet, "seeds": cfg.seeds,
-                             "seed": cfg.seed, "torch_threads": cfg.train.torch_threads})  # fmt: skip
+def segnet_job(cfg: DictConfig) -> SegNetJob:
+    """The pipeline's SegNet stage, from its sub-trees."""
+    return SegNetJob(cfg.env, cfg.real_proxy, cfg.segnet, cfg.seed, cfg.train.torch_threads)
 
 
 def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, run_dir: Path) -> None:
@@ -103,7 +96,7 @@ def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, r
     proxy, write Table I with both columns and, for a semantic agent, the Fig. 7 demo GIFs."""
     proxy = OmegaConf.to_container(cfg.real_proxy, resolve=True)
     if proxy["segnet"] is None:
-        proxy["segnet"] = train_segnet(segnet_config(cfg), run_dir / "segnet")["checkpoint"]
+        proxy["segnet"] = train_segnet(segnet_job(cfg), run_dir / "segnet")["checkpoint"]
     e, homes, task = cfg.evaluate, OmegaConf.to_container(cfg.homes), task_overrides(cfg)
     plots = e.trajectory_plots_per_layout
     real = evaluate_checkpoint(checkpoint, "real", e.trials, e.seed, plots, run_dir, homes, task, real_proxy=proxy)
@@ -111,11 +104,9 @@ def real_proxy_stage(cfg: DictConfig, checkpoint: str, branch: str, sim: dict, r
                  for name in e.baselines for column in ("seen", "real")]  # fmt: skip
     print(write_navigation([sim, real, *baselines], run_dir, e.trials, e.seed, real_trials=e.real_trials_in_table))
     if real["input"] == "semantic":
-        demo_cfg = OmegaConf.create({"dqn_checkpoint": checkpoint, "attention_checkpoint": branch, "fps": 4,
-                                     "layouts": list(cfg.tour.layouts), "seed": e.seed, "real_proxy": proxy,
-                                     "max_steps": cfg.maps.gif_max_steps, "map_variant": cfg.distill.map_variant,
-                                     "torch_threads": cfg.train.torch_threads})  # fmt: skip
-        real_demo(demo_cfg, run_dir / "real_demo")
+        demo = DemoJob(checkpoint, branch, proxy, cfg.tour.layouts, e.seed, cfg.maps.gif_max_steps, fps=4,
+                       map_variant=cfg.distill.map_variant, torch_threads=cfg.train.torch_threads)  # fmt: skip
+        real_demo(demo, run_dir / "real_demo")
 
 
 def tour(cfg: DictConfig, run_dir: Path) -> dict:
@@ -176,17 +167,14 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
     result = evaluate_checkpoint(str(checkpoint), "seen", e.trials, e.seed, e.trajectory_plots_per_layout, run_dir,
                                  OmegaConf.to_container(cfg.homes), task_overrides(cfg),
                                  reliance=OmegaConf.to_container(e.reliance))  # fmt: skip
-    distill_cfg = OmegaConf.create({"dqn_checkpoint": str(checkpoint), "seed": cfg.distill_seed, "distill": cfg.distill,
-                                    "maps": cfg.maps, "torch_threads": cfg.train.torch_threads})  # fmt: skip
-    branch = distill(distill_cfg, run_dir / "attention")
+    job = DistillJob(str(checkpoint), cfg.distill, cfg.maps, cfg.distill_seed, cfg.train.torch_threads)
+    branch = distill(job, run_dir / "attention")
     print(f"attention branch: validation agreement with the DQN {branch['validation']['agreement']:.3f}")
     branch_checkpoint = run_dir / "attention" / "checkpoints" / "attention_branch.pt"
     real_proxy_stage(cfg, str(checkpoint), str(branch_checkpoint), result, run_dir)
-    explain_cfg = OmegaConf.create({"explain": cfg.explain, "distill": cfg.distill, "maps": cfg.maps,
-                                    "seed": cfg.explain_seed,
-                                    "runs": {"pipeline": {"dqn": str(checkpoint), "branch": str(branch_checkpoint)}},
-                                    "torch_threads": cfg.train.torch_threads})  # fmt: skip
-    quality = explain(explain_cfg, run_dir / "explain")["auc"]["attention"]
+    study = ExplainJob({"pipeline": {"dqn": str(checkpoint), "branch": str(branch_checkpoint)}}, cfg.explain,
+                       cfg.distill, cfg.maps, cfg.explain_seed, cfg.train.torch_threads)  # fmt: skip
+    quality = explain(study, run_dir / "explain")["auc"]["attention"]
     print(
         f"explanation quality: attention deletion AUC {quality['deletion']['dqn_probability']['mean']:.3f}, "
         f"insertion AUC {quality['insertion']['dqn_probability']['mean']:.3f} (DQN probability)"
@@ -194,7 +182,7 @@ def run(cfg: DictConfig, run_dir: Path) -> None:
     print(f"results in {run_dir}; every figure and table: {write_run_page(run_dir)}")
 
 
-@hydra.main(config_path="../conf", config_name="pipeline", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="pipeline", version_base="1.3")
 def main(cfg: DictConfig) -> None:
     run_app(cfg, validate, run)
 

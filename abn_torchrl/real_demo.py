@@ -7,6 +7,8 @@ attention branch explains every step. Writes ``real_demo_<layout>.gif`` and ``re
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import hydra
@@ -23,7 +25,7 @@ from abn_torchrl.agents import (
 )
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.config import ConfigError, require_choices, require_disjoint_seeds, require_positive_int
+from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
 from abn_torchrl.explain.figures import save_rollout_gif
@@ -47,13 +49,34 @@ def validate(cfg: DictConfig) -> None:
     require_disjoint_seeds("seed", seeds, training_seeds(train_cfg, cfg.dqn_checkpoint) | segnet_seeds)
 
 
-def real_demo(cfg: DictConfig, run_dir: Path) -> dict:
+@dataclass
+class DemoJob:
+    """What the demo reads: the semantic DQN and its branch, the real proxy (``env`` keys and ``segnet``), one
+    episode per layout from ``seed``, and the GIFs' length, speed and map (the app's config, or the pipeline's)."""
+
+    dqn_checkpoint: str
+    attention_checkpoint: str
+    real_proxy: Mapping
+    layouts: Sequence[str]
+    seed: int
+    max_steps: int
+    fps: int
+    map_variant: str
+    torch_threads: int = 1
+
+    @classmethod
+    def from_config(cls, cfg: DictConfig) -> DemoJob:
+        return cls(cfg.dqn_checkpoint, cfg.attention_checkpoint, cfg.real_proxy, cfg.layouts, cfg.seed, cfg.max_steps,
+                   cfg.fps, cfg.map_variant, cfg.torch_threads)  # fmt: skip
+
+
+def real_demo(cfg: DemoJob, run_dir: Path) -> dict:
     """One explained rollout per layout in the real proxy; returns each episode's outcome."""
     torch.set_num_threads(cfg.torch_threads)
     dqn, train_cfg = load_dqn_network(cfg.dqn_checkpoint)
     policy = make_explained_policy(dqn, load_branch(cfg.attention_checkpoint, dqn), cfg.map_variant)
-    segnet, _ = load_segnet(cfg.real_proxy.segnet)
-    env_cfg = OmegaConf.to_container(OmegaConf.merge(train_cfg.env, cfg.real_proxy.env), resolve=True)
+    segnet, _ = load_segnet(cfg.real_proxy["segnet"])
+    env_cfg = OmegaConf.to_container(OmegaConf.merge(train_cfg.env, cfg.real_proxy["env"]), resolve=True)
     outcomes = {}
     for i, name in enumerate(cfg.layouts):
         env = make_real_proxy_env(env_cfg | {"layout": [name], "max_steps": cfg.max_steps}, segnet)
@@ -71,9 +94,9 @@ def real_demo(cfg: DictConfig, run_dir: Path) -> dict:
     return outcomes
 
 
-@hydra.main(config_path="../conf", config_name="real_demo", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="real_demo", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    outcomes, run_dir = run_app(cfg, validate, real_demo)
+    outcomes, run_dir = run_app(cfg, validate, lambda cfg, run_dir: real_demo(DemoJob.from_config(cfg), run_dir))
     reached = sum(o["success"] for o in outcomes.values())
     print(f"real-proxy demo: goal reached in {reached}/{len(outcomes)} episodes; GIFs in {run_dir}")
 

@@ -12,9 +12,7 @@ an Optuna sweep (``+sweep=optuna_dqn``).
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import json
-import os
 import time
 from collections import deque
 from collections.abc import Mapping
@@ -39,8 +37,8 @@ from abn_torchrl.agents import build_network, stored_config
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
-from abn_torchrl.collectors import COLLECTORS, CollectorError, collect, make_collector, sync_weights
-from abn_torchrl.config import ConfigError, require_choices, require_number, require_positive_int
+from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
+from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.envs.factory import split_env_config
@@ -62,41 +60,12 @@ RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "tra
 
 
 def validate(cfg: DictConfig) -> None:
-    """Check every key before anything starts; one clear error naming the key."""
+    """What the ``train`` and ``model`` schemas cannot check alone: the env, and seeds against frames."""
     split_env_config(cfg.env)
     if cfg.env.get("appearance", "sim") != "sim":
         raise ConfigError(f"env.appearance: DQNs train in the sim look; {cfg.env.appearance!r} is held out for the "
                           "real proxy (python -m abn_torchrl.evaluate)")  # fmt: skip
     t = cfg.train
-    for key in ("frames", "num_workers", "frames_per_batch", "buffer_size", "batch_size", "updates_per_batch",
-                "target_update_interval", "eval_every_frames", "eval_episodes", "checkpoint_every_frames",
-                "torch_threads", "eps_frames", "n_steps"):  # fmt: skip
-        require_positive_int(t[key], f"train.{key}")
-    for key in ("lr", "grad_clip", "soft_update_tau", "gamma", "eps_init", "eps_end", "learning_starts"):
-        require_number(t[key], f"train.{key}")
-    if t.max_minutes is not None and not require_number(t.max_minutes, "train.max_minutes") > 0:
-        raise ConfigError(f"train.max_minutes must be positive or null, got {t.max_minutes!r}")
-    for key in ("lr", "grad_clip", "soft_update_tau"):
-        if not t[key] > 0:
-            raise ConfigError(f"train.{key} must be positive, got {t[key]!r}")
-    if not 0 < t.gamma < 1:
-        raise ConfigError(f"train.gamma must be in (0, 1), got {t.gamma!r}")
-    if t.buffer_size < t.batch_size:
-        raise ConfigError(f"train.buffer_size ({t.buffer_size}) must be at least train.batch_size ({t.batch_size})")
-    if t.learning_starts < t.batch_size:
-        raise ConfigError(f"train.learning_starts ({t.learning_starts}) must be at least train.batch_size")
-    if not 0 <= t.eps_end <= t.eps_init <= 1:
-        raise ConfigError(f"need 0 <= train.eps_end <= train.eps_init <= 1, got {t.eps_end}, {t.eps_init}")
-    if t.frames_per_batch % t.num_workers:
-        raise ConfigError(f"train.frames_per_batch ({t.frames_per_batch}) must divide by train.num_workers")
-    require_choices([t.loss], ["l2", "smooth_l1", "l1"], "train.loss")
-    require_choices([t.target_update], ["hard", "soft"], "train.target_update")
-    require_choices([t.logger], ["csv", "tensorboard"], "train.logger")
-    require_choices([t.collector], COLLECTORS, "train.collector")
-    if t.collector == "ray":
-        validate_ray(t)
-    if t.logger == "tensorboard" and importlib.util.find_spec("tensorboard") is None:
-        raise ConfigError("train.logger=tensorboard needs the tensorboard package: pip install tensorboard")
     for key in ("seed", "eval_seed"):
         if isinstance(cfg[key], bool) or not isinstance(cfg[key], int):
             raise ConfigError(f"{key} must be an integer, got {cfg[key]!r}")
@@ -104,29 +73,6 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - train.frames - train.num_workers]: "
                           f"training episode seeds (seed + frames done + worker) stay below eval_seed "
                           f"({cfg.eval_seed})")  # fmt: skip
-    for key in ("subgoal_channels", "hidden"):
-        require_positive_int(cfg.model[key], f"model.{key}")
-    for key in ("channels",):
-        for width in cfg.model[key]:
-            require_positive_int(width, f"model.{key}")
-
-
-def validate_ray(t: DictConfig) -> None:
-    """``train.ray``: every collector actor must fit on a Ray started here, or it would wait forever (on a
-    cluster, ``address``, the actors' CPUs must be free within ``start_timeout_s``: checked at start-up)."""
-    if importlib.util.find_spec("ray") is None:
-        raise ConfigError("train.collector=ray needs the ray package: pip install ray")
-    for key in ("cpus_per_worker", "start_timeout_s"):
-        value = t.ray[key]
-        if isinstance(value, bool) or not isinstance(value, int | float) or value <= 0:
-            raise ConfigError(f"train.ray.{key} must be positive, got {value!r}")
-    if t.ray.address is None:
-        cpus = require_positive_int(t.ray.num_cpus if t.ray.num_cpus is not None else os.cpu_count(),
-                                    "train.ray.num_cpus")  # fmt: skip
-        if t.num_workers * t.ray.cpus_per_worker > cpus:
-            raise ConfigError(f"train.num_workers ({t.num_workers}) x train.ray.cpus_per_worker "
-                              f"({t.ray.cpus_per_worker}) exceeds the {cpus} CPUs of a local Ray "
-                              "(train.ray.num_cpus): the collector actors could never all start")  # fmt: skip
 
 
 def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = None):
@@ -283,37 +229,71 @@ def restore(cfg: DictConfig, run_dir: Path, learner: Learner, state: TrainState)
         copy_atomic(source_best, own_best)
 
 
-def periodic_evaluation(env, learner: Learner, seeds: list[int], state: TrainState, logger, save_best) -> None:
-    """Greedy trials on the fixed evaluation seeds, logged; a new best is saved through ``save_best``."""
-    with torch.no_grad():
-        metrics = summarize(run_trials(env, learner.actor, seeds))
-    for name in EVAL_SCALARS:
-        logger.log_scalar(name, metrics[name.removeprefix("eval_")], step=state.frames)
-    state.eval, state.evaluated_at = metrics, state.frames
-    if metrics["success_rate"] > state.best["success_rate"]:
-        state.best = {"success_rate": metrics["success_rate"], "frames": state.frames,
-                      "wall_time_s": state.wall_time_s}  # fmt: skip
-        save_best()
+class PeriodicEvaluation:
+    """Greedy trials on the fixed held-out seeds (``eval_seed + i``), logged at the run's frame count; a new
+    best success rate is saved as ``best.pt``."""
+
+    def __init__(self, cfg: DictConfig, env_cfg: dict, logger, best_path: Path) -> None:
+        self.env, self.seeds = make_env(env_cfg), [cfg.eval_seed + i for i in range(cfg.train.eval_episodes)]
+        self.cfg, self.logger, self.best_path = cfg, logger, best_path
+
+    def __call__(self, learner: Learner, state: TrainState) -> None:
+        with torch.no_grad():
+            metrics = summarize(run_trials(self.env, learner.actor, self.seeds))
+        for name in EVAL_SCALARS:
+            self.logger.log_scalar(name, metrics[name.removeprefix("eval_")], step=state.frames)
+        state.eval, state.evaluated_at = metrics, state.frames
+        if metrics["success_rate"] > state.best["success_rate"]:
+            state.best = {"success_rate": metrics["success_rate"], "frames": state.frames,
+                          "wall_time_s": state.wall_time_s}  # fmt: skip
+            save_run(self.best_path, learner, state, self.cfg)
+
+
+def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: DictConfig, logger,
+               recent: dict[str, deque]) -> float:  # fmt: skip
+    """Store a collector batch, count its frames and finished episodes (``recent``: the last ones' success
+    and return), log them, and update once enough is stored; returns the seconds the update took."""
+    learner.store(batch)
+    batch = batch.reshape(-1)
+    state.frames += batch.numel()
+    learner.egreedy.step(batch.numel())
+    done = batch["next", "done"].squeeze(-1)
+    recent["success"].extend(batch["next", "success"][done].squeeze(-1).tolist())
+    recent["return"].extend(batch["next", "episode_reward"][done].squeeze(-1).tolist())
+    if recent["success"] and done.any():
+        logger.log_scalar("train_success_rate", float(np.mean(recent["success"])), step=state.frames)
+        logger.log_scalar("train_episode_return", float(np.mean(recent["return"])), step=state.frames)
+    logger.log_scalar("epsilon", learner.egreedy.eps.item(), step=state.frames)
+    if len(learner.buffer) < t.learning_starts:
+        return 0.0
+    started = time.perf_counter()
+    logger.log_scalar("train_loss", learner.update(t.updates_per_batch), step=state.frames)
+    state.updates += t.updates_per_batch
+    return time.perf_counter() - started
+
+
+def show_progress(progress: tqdm, frames: int, learner: Learner, state: TrainState, recent: dict[str, deque]) -> None:
+    progress.update(frames)
+    progress.set_postfix(
+        eps=f"{learner.egreedy.eps.item():.2f}",
+        success=f"{np.mean(recent['success']):.2f}" if recent["success"] else "-",
+        eval=f"{state.eval.get('success_rate', float('nan')):.2f}",
+        fps=f"{state.frames / max(state.wall_time_s, 1e-9):.0f}",
+    )
 
 
 def train(cfg: DictConfig, run_dir: Path) -> dict:
     """Train (or resume) a DQN; returns the final summary written to ``train.json``."""
     torch.set_num_threads(cfg.train.torch_threads)
     torch.manual_seed(cfg.seed)
-    t = cfg.train
+    t, checkpoints = cfg.train, run_dir / "checkpoints"
     env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
     learner, state = Learner(cfg), TrainState()
     restore(cfg, run_dir, learner, state)
     if state.frames >= t.frames:
         print(f"already trained for {state.frames} frames (train.frames={t.frames})")
-    checkpoints = run_dir / "checkpoints"
-    eval_env, eval_seeds = make_env(env_cfg), [cfg.eval_seed + i for i in range(t.eval_episodes)]
     logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
-
-    def evaluate() -> None:
-        periodic_evaluation(eval_env, learner, eval_seeds, state, logger,
-                            lambda: save_run(checkpoints / "best.pt", learner, state, cfg))  # fmt: skip
-
+    evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints / "best.pt")
     collector = None
     if t.frames > state.frames:
         # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
@@ -322,7 +302,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         collector = make_collector(t.collector, env_fn, learner.explore, seeds, t.frames_per_batch,
                                    t.frames - state.frames, OmegaConf.to_container(t.ray, resolve=True))  # fmt: skip
 
-    recent_success, recent_return = deque(maxlen=100), deque(maxlen=100)  # of the last episodes
+    recent = {"success": deque(maxlen=100), "return": deque(maxlen=100)}  # of the last episodes
     progress = tqdm(total=t.frames, initial=state.frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
     next_eval = (state.frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (state.frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
@@ -332,27 +312,11 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     try:
         for batch in collect(collector) if collector is not None else []:
             timing["wait_s"] += time.perf_counter() - mark
-            learner.store(batch)
-            batch = batch.reshape(-1)
-            state.frames += batch.numel()
-            learner.egreedy.step(batch.numel())
-            done = batch["next", "done"].squeeze(-1)
-            recent_success.extend(batch["next", "success"][done].squeeze(-1).tolist())
-            recent_return.extend(batch["next", "episode_reward"][done].squeeze(-1).tolist())
-            if len(learner.buffer) >= t.learning_starts:
-                update_start = time.perf_counter()
-                logger.log_scalar("train_loss", learner.update(t.updates_per_batch), step=state.frames)
-                state.updates += t.updates_per_batch
-                timing["update_s"] += time.perf_counter() - update_start
+            timing["update_s"] += learn_from(batch, learner, state, t, logger, recent)
             sync_weights(collector)
-
             state.wall_time_s = time.perf_counter() - started
-            if recent_success and done.any():
-                logger.log_scalar("train_success_rate", float(np.mean(recent_success)), step=state.frames)
-                logger.log_scalar("train_episode_return", float(np.mean(recent_return)), step=state.frames)
-            logger.log_scalar("epsilon", learner.egreedy.eps.item(), step=state.frames)
             if state.frames >= next_eval:
-                evaluate()
+                evaluate(learner, state)
                 next_eval += t.eval_every_frames
             if state.frames >= next_checkpoint:
                 save_run(checkpoints / "dqn.pt", learner, state, cfg)
@@ -360,13 +324,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             if t.max_minutes is not None and state.wall_time_s >= 60 * t.max_minutes:
                 print(f"train.max_minutes ({t.max_minutes}) reached at {state.frames} frames")
                 break
-            progress.update(batch.numel())
-            progress.set_postfix(
-                eps=f"{learner.egreedy.eps.item():.2f}",
-                success=f"{np.mean(recent_success):.2f}" if recent_success else "-",
-                eval=f"{state.eval.get('success_rate', float('nan')):.2f}",
-                fps=f"{state.frames / max(state.wall_time_s, 1e-9):.0f}",
-            )
+            show_progress(progress, batch.numel(), learner, state, recent)
             mark = time.perf_counter()
     except CollectorError as err:
         save_run(checkpoints / "dqn.pt", learner, state, cfg)
@@ -377,7 +335,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         if collector is not None:
             collector.shutdown()
     if state.evaluated_at != state.frames:
-        evaluate()
+        evaluate(learner, state)
     save_run(checkpoints / "dqn.pt", learner, state, cfg)
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
@@ -389,7 +347,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     return summary
 
 
-@hydra.main(config_path="../conf", config_name="train_dqn", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="train_dqn", version_base="1.3")
 def main(cfg: DictConfig) -> float:
     """Train; returns the final evaluation success rate (what ``hydra/sweeper=optuna`` maximises)."""
     summary, run_dir = run_app(cfg, validate, train)

@@ -25,7 +25,7 @@ from abn_torchrl.agents import view_seeds
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import save_checkpoint
-from abn_torchrl.config import ConfigError, require_disjoint_seeds, require_positive_int
+from abn_torchrl.config import CONF_DIR, ConfigError, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses
 from abn_torchrl.envs.factory import split_env_config
@@ -39,39 +39,16 @@ from abn_torchrl.scene.ego_views import colorize_semantic, save_ego_strip
 FIRST_SEGNET_SEED = 4_000_000
 
 
-def validate(cfg: DictConfig) -> None:
-    """Check every key before anything starts; one clear error naming the key."""
+def validate(cfg: DictConfig | SegNetJob) -> None:
+    """What the ``segnet`` schema cannot check alone: the views' env, image size and episode seeds."""
     s = cfg.segnet
     env_config, _ = split_env_config(data_env_config(cfg))
     require_held_out_look(env_config.appearance)
-    for key in ("convs_per_stage", "train_images", "val_images", "frame_stride", "epochs", "batch_size",
-                "grid_images"):  # fmt: skip
-        require_positive_int(s[key], f"segnet.{key}")
-    if not s.channels:
-        raise ConfigError("segnet.channels must list at least one width")
-    for width in s.channels:
-        require_positive_int(width, "segnet.channels")
     require_positive_int(cfg.torch_threads, "torch_threads")
     divisor = 2 ** len(s.channels)
     if env_config.image_size % divisor:
         raise ConfigError(f"env.image_size ({env_config.image_size}) must divide by 2 ** len(segnet.channels) "
                           f"= {divisor}")  # fmt: skip
-    if not s.lr > 0:
-        raise ConfigError(f"segnet.lr must be positive, got {s.lr!r}")
-    for key in ("weight_decay", "yaw_jitter_deg"):
-        if not s[key] >= 0:
-            raise ConfigError(f"segnet.{key} must be non-negative, got {s[key]!r}")
-    a = s.augment
-    for key in ("flip", "crop", "contrast", "noise"):
-        if not 0 <= a[key] <= 1:
-            raise ConfigError(f"segnet.augment.{key} is a probability in [0, 1], got {a[key]!r}")
-    if not 0 < a.crop_min_scale <= 1:
-        raise ConfigError(f"segnet.augment.crop_min_scale must be in (0, 1], got {a.crop_min_scale!r}")
-    low, high = a.contrast_range
-    if not 0 < low <= high:
-        raise ConfigError(f"segnet.augment.contrast_range must be [low, high] with 0 < low <= high, got {[low, high]}")
-    if a.noise_std < 0:
-        raise ConfigError(f"segnet.augment.noise_std must be non-negative, got {a.noise_std!r}")
     ranges = view_seeds(s)
     for key, seeds in ranges.items():
         if seeds.start < FIRST_SEGNET_SEED:
@@ -82,7 +59,7 @@ def validate(cfg: DictConfig) -> None:
                            {"segnet.train_seed": ranges["segnet.train_seed"]})  # fmt: skip
 
 
-def data_env_config(cfg: DictConfig) -> dict:
+def data_env_config(cfg: DictConfig | SegNetJob) -> dict:
     """The env the SegNet's views come from: ``env`` with the real proxy's keys set over it."""
     return OmegaConf.to_container(OmegaConf.merge(cfg.env, cfg.real_proxy.env), resolve=True)
 
@@ -217,7 +194,24 @@ def save_prediction_grid(filename: Path, net: SegNet, sets: dict[str, tuple[torc
     save_ego_strip(filename, rows)
 
 
-def run(cfg: DictConfig, run_dir: Path) -> dict:
+@dataclasses.dataclass
+class SegNetJob:
+    """What a SegNet training reads: the views' ``env`` with the ``real_proxy`` keys set over it, the ``segnet``
+    group, and the seed of its weights, batches and augmentations (the app's config, or the pipeline's)."""
+
+    env: DictConfig
+    real_proxy: DictConfig
+    segnet: DictConfig
+    seed: int
+    torch_threads: int = 1
+
+    @classmethod
+    def from_config(cls, cfg: DictConfig) -> SegNetJob:
+        return cls(cfg.env, cfg.real_proxy, cfg.segnet, cfg.seed, cfg.torch_threads)
+
+
+def run(cfg: SegNetJob, run_dir: Path) -> dict:
+    """Render the views, train the SegNet and score it into ``run_dir``; returns what ``segnet.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
     torch.manual_seed(cfg.seed)
     s = cfg.segnet
@@ -235,7 +229,8 @@ def run(cfg: DictConfig, run_dir: Path) -> dict:
     checkpoint = save_checkpoint(run_dir / "checkpoints" / "segnet.pt", {
         "kind": "segnet", "state": net.state_dict(), "n_classes": net.n_classes, "channels": list(net.channels),
         "convs_per_stage": net.convs_per_stage, "image_size": int(train_set[0].shape[1]),
-        "config": OmegaConf.to_container(cfg, resolve=True),
+        "config": {"seed": cfg.seed, **{group: OmegaConf.to_container(getattr(cfg, group), resolve=True)
+                                        for group in ("env", "real_proxy", "segnet")}},
     })  # fmt: skip
     result = {
         "checkpoint": str(checkpoint),
@@ -254,9 +249,9 @@ def run(cfg: DictConfig, run_dir: Path) -> dict:
     return result
 
 
-@hydra.main(config_path="../conf", config_name="train_segnet", version_base="1.3")
+@hydra.main(config_path=str(CONF_DIR), config_name="train_segnet", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    result, run_dir = run_app(cfg, validate, run)
+    result, run_dir = run_app(cfg, validate, lambda cfg, run_dir: run(SegNetJob.from_config(cfg), run_dir))
     real, sim = result["real_heldout"], result["sim"]
     print(f"SegNet mIoU: held-out real proxy {real['miou']:.3f}, sim {sim['miou']:.3f}; results in {run_dir}")
 

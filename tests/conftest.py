@@ -46,9 +46,9 @@ TINY_DISTILL = ["distill.frames=300", "distill.epochs=2", "distill.milestones=[1
 @pytest.fixture(scope="session")
 def tiny_distill_run(tiny_dqn_run, tmp_path_factory):
     """The folder of a real, tiny distill run on :func:`tiny_dqn_run`, and its result."""
-    from abn_torchrl.distill import distill
+    from abn_torchrl.distill import DistillJob, distill
 
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="distill", overrides=[f"dqn_checkpoint={tiny_dqn_run}", *TINY_DISTILL])
     run = tmp_path_factory.mktemp("tiny_distill")
-    return run, distill(cfg, run)
+    return run, distill(DistillJob.from_config(cfg), run)

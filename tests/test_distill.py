@@ -11,9 +11,11 @@ import torch
 from omegaconf import OmegaConf
 
 from abn_torchrl.agents import load_branch, load_dqn_network
+from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError
-from abn_torchrl.distillation import collect_dataset, split_by_episode, validate_settings, validation_metrics
+from abn_torchrl.distill import validate as distill_validate
+from abn_torchrl.distillation import collect_dataset, split_by_episode, validation_metrics
 from abn_torchrl.modules import NavQNetwork
 
 
@@ -64,7 +66,7 @@ BAD = [("distill.lr=0", "distill.lr"), ("distill.map_variant=max", "map_variant"
 @pytest.mark.parametrize(("override", "key"), BAD)
 def test_bad_distill_configs_fail_fast(compose_config, override, key):
     with pytest.raises(ConfigError, match=key):
-        validate_settings(compose_config("distill", ["dqn_checkpoint=x", override]))
+        check_config(compose_config("distill", ["dqn_checkpoint=x", override]), distill_validate)
 
 
 def test_a_branch_checkpoint_of_the_wrong_kind_or_dqn_is_a_clear_error(tiny_dqn_run, tiny_distill_run):

@@ -13,14 +13,17 @@ import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
+from abn_torchrl.app import check_config
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.evaluate import (
+    agent_name,
     env_overrides,
     evaluate_baseline,
     evaluate_checkpoint,
     evaluate_policy,
     validate,
 )
+from abn_torchrl.train_segnet import SegNetJob
 from abn_torchrl.train_segnet import run as train_segnet_run
 
 TINY_SEGNET = ["env.layout=[living_room]", "env.image_size=16", "env.planner_min_iterations=200",
@@ -42,7 +45,7 @@ def tiny_segnet(tmp_path_factory):
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="train_segnet", overrides=TINY_SEGNET)
     run_dir = tmp_path_factory.mktemp("tiny_segnet")
-    train_segnet_run(cfg, run_dir)
+    train_segnet_run(SegNetJob.from_config(cfg), run_dir)
     return run_dir / "checkpoints" / "segnet.pt"
 
 
@@ -128,15 +131,17 @@ def configured(*overrides: str):
 )
 def test_bad_values_are_refused_before_any_trial(tiny_dqn_run, override, message):
     with pytest.raises(ConfigError, match=re.escape(message)):
-        validate(configured(f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}", override))
+        check_config(configured(f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}", override), validate)
 
 
 def test_trials_on_the_segnet_views_are_refused(tiny_dqn_run, tiny_segnet):
     checkpoint = f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}"
     message = "seed: episode seeds [3999999, 4000009) overlap the seeds of the views of real_proxy.segnet "
     with pytest.raises(ConfigError, match=re.escape(message + "(segnet.train_seed) [4000000, 4000012)")):
-        validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999999", "trials=10"))
-    validate(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"))  # just below
+        check_config(configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999999", "trials=10"), validate)
+    check_config(
+        configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"), validate
+    )  # just below
 
 
 def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env():
@@ -148,3 +153,11 @@ def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env(
 def test_a_missing_checkpoint_is_one_clear_error(tmp_path):
     result = evaluate(f"checkpoint={tmp_path / 'nothing.pt'}", f"hydra.run.dir={tmp_path}")
     assert result.returncode != 0 and "does not exist" in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_runs_best_and_last_checkpoints_get_different_names(tmp_path):
+    run = tmp_path / "v11_sem" / "checkpoints"
+    run.mkdir(parents=True)
+    assert agent_name(run / "dqn.pt") == agent_name(run.parent) == "v11_sem"
+    assert agent_name(run / "best.pt") == "v11_sem_best"
+    assert agent_name(tmp_path / "dqn_rgb.pt") == "dqn_rgb"

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import pytest
 
+from abn_torchrl.app import check_config
 from abn_torchrl.config import ConfigError
 from abn_torchrl.pipeline import validate
 
 
 @pytest.mark.parametrize("preset", ["quick", "paper"])
 def test_presets_are_valid(compose_config, preset):
-    validate(compose_config("pipeline", [f"preset={preset}"]))
+    check_config(compose_config("pipeline", [f"preset={preset}"]), validate)
 
 
 @pytest.mark.parametrize(("override", "key"), [
@@ -23,11 +24,11 @@ def test_presets_are_valid(compose_config, preset):
 def test_a_bad_value_of_any_stage_fails_before_the_first(compose_config, override, key):
     overrides = [override, "evaluate.seed=4000100"] if override.startswith("real_proxy.segnet") else [override]
     with pytest.raises(ConfigError, match=key):
-        validate(compose_config("pipeline", overrides))
+        check_config(compose_config("pipeline", overrides), validate)
 
 
 def test_the_runs_segnet_must_train_on_the_agents_image_size(compose_config):
     agent = ["dqn_checkpoint=checkpoints/dqn_semantic.pt"]  # reads 64 px images
-    validate(compose_config("pipeline", agent))
+    check_config(compose_config("pipeline", agent), validate)
     with pytest.raises(ConfigError, match="the run's SegNet will train on 32 px images; dqn_checkpoint reads 64 px"):
-        validate(compose_config("pipeline", [*agent, "env.image_size=32"]))
+        check_config(compose_config("pipeline", [*agent, "env.image_size=32"]), validate)

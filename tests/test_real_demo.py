@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hydra import compose, initialize_config_dir
 
+from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import save_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.explain.figures import save_rollout_gif
@@ -38,7 +39,7 @@ def compose_demo(*overrides: str):
 
 
 def test_the_committed_agents_pass_the_checks():
-    validate(compose_demo())
+    check_config(compose_demo(), validate)
 
 
 @pytest.mark.parametrize(
@@ -55,7 +56,7 @@ def test_the_committed_agents_pass_the_checks():
 )
 def test_bad_values_are_refused_naming_the_key(override, message):
     with pytest.raises(ConfigError, match=message):
-        validate(compose_demo(override))
+        check_config(compose_demo(override), validate)
 
 
 def test_a_segnet_for_another_image_size_is_refused(tmp_path):
@@ -63,4 +64,4 @@ def test_a_segnet_for_another_image_size_is_refused(tmp_path):
     state = {"kind": "segnet", "state": net.state_dict(), "n_classes": 3, "channels": [4, 8], "convs_per_stage": 1}
     segnet = save_checkpoint(tmp_path / "segnet.pt", state | {"image_size": 32})
     with pytest.raises(ConfigError, match="real_proxy.segnet was trained on 32 px images; .* reads 64 px"):
-        validate(compose_demo(f"real_proxy.segnet={segnet}"))
+        check_config(compose_demo(f"real_proxy.segnet={segnet}"), validate)

@@ -11,9 +11,11 @@ import torch
 from omegaconf import OmegaConf
 
 from abn_torchrl.agents import load_segnet
+from abn_torchrl.app import check_config
 from abn_torchrl.config import ConfigError
 from abn_torchrl.modules import SegNet
 from abn_torchrl.train_segnet import (
+    SegNetJob,
     augment,
     confusion,
     iou_metrics,
@@ -88,8 +90,8 @@ def test_a_short_training_raises_miou_on_a_small_set(views):
 
 def test_a_run_writes_checkpoint_metrics_and_the_prediction_grid(compose_config, tmp_path):
     cfg = compose_config("train_segnet", TINY_APP)
-    validate_segnet(cfg)
-    run(cfg, tmp_path)
+    check_config(cfg, validate_segnet)
+    run(SegNetJob.from_config(cfg), tmp_path)
     metrics = json.loads((tmp_path / "segnet.json").read_text())
     for key in ("real_heldout", "sim"):
         assert set(metrics[key]["iou"]) == {"floor", "wall", "furniture"} and 0 <= metrics[key]["miou"] <= 1
@@ -113,7 +115,7 @@ def test_a_run_writes_checkpoint_metrics_and_the_prediction_grid(compose_config,
 )
 def test_bad_config_values_are_refused_naming_the_key(compose_config, override, message):
     with pytest.raises(ConfigError, match=message.replace(".", r"\.").replace("[", r"\[")):
-        validate_segnet(compose_config("train_segnet", [override]))
+        check_config(compose_config("train_segnet", [override]), validate_segnet)
 
 
 def test_a_bad_value_on_the_command_line_is_one_line_not_a_traceback(tmp_path):

@@ -14,14 +14,12 @@ from omegaconf import DictConfig
 from abn_torchrl.agents import checked_load
 from abn_torchrl.app import run_app
 from abn_torchrl.checkpoint import load_checkpoint
-from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.distillation import validate_settings as validate_distill
-from abn_torchrl.explain.quality import REFERENCE, explain, validate_settings
+from abn_torchrl.config import CONF_DIR, ConfigError, require_positive_int
+from abn_torchrl.explain.quality import REFERENCE, ExplainJob, explain
 
 
 def validate(cfg: DictConfig) -> None:
-    validate_settings(cfg)
-    validate_distill(cfg)  # the sanity check retrains a branch with these settings
+    require_positive_int(cfg.torch_threads, "torch_threads")
     if not cfg.runs:
         raise ConfigError("runs must name at least one (dqn, branch) checkpoint pair")
     inputs = {}
@@ -38,7 +36,7 @@ def validate(cfg: DictConfig) -> None:
 
 @hydra.main(config_path=str(CONF_DIR), config_name="explain", version_base="1.3")
 def main(cfg: DictConfig) -> None:
-    result, run_dir = run_app(cfg, validate, explain)
+    result, run_dir = run_app(cfg, validate, lambda cfg, run_dir: explain(ExplainJob.from_config(cfg), run_dir))
     ours = result["auc"][REFERENCE]
     print(
         f"attention AUC (DQN probability): deletion {ours['deletion']['dqn_probability']['mean']:.3f}, "

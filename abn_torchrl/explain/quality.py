@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +27,6 @@ from tqdm import tqdm
 
 from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.config import ConfigError, require_choices, require_collected_frames, require_positive_int
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.figures import save_per_action_average
@@ -33,7 +34,7 @@ from abn_torchrl.explain.ground_truth import DecisiveStates, collect_decisive_st
 from abn_torchrl.explain.metrics import INSERTION_BLUR_SIGMA, auc, causal_curve
 from abn_torchrl.explain.paper_figures import SIDES, nearest_obstacle_masks, side_of, subgoal_sweep, thirds_by_action
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
-from abn_torchrl.explain.saliency import METHODS, gaussian_blur, make_saliency
+from abn_torchrl.explain.saliency import gaussian_blur, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
@@ -51,6 +52,29 @@ CHUNK = 64
 # in the input distribution, which zeros (no class at all) leave.
 CURVES = {"deletion": ("deletion", "zeros"), "insertion": ("insertion", "blur"),
           "deletion_blur": ("deletion", "blur"), "deletion_floor": ("deletion", "floor")}  # fmt: skip
+
+
+@dataclass
+class ExplainJob:
+    """What the study reads: the (dqn, branch) checkpoint pairs by name, the ``explain`` group, the ``distill``
+    group (the sanity check retrains a branch with it), the ``maps`` group (the sub-goal sweep's distance)
+    and the seed of its held-out episodes (the app's config, or the pipeline's sub-trees)."""
+
+    runs: Mapping[str, Mapping[str, str]]
+    explain: DictConfig
+    distill: DictConfig
+    maps: DictConfig
+    seed: int
+    torch_threads: int = 1
+
+    @classmethod
+    def from_config(cls, cfg: DictConfig) -> ExplainJob:
+        return cls(cfg.runs, cfg.explain, cfg.distill, cfg.maps, cfg.seed, cfg.torch_threads)
+
+    def to_dict(self) -> dict:
+        """Plain values, as ``explain.json`` records them."""
+        return {name: OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
+                for name, value in vars(self).items()}  # fmt: skip
 
 
 def curve_substrates(images: torch.Tensor, env_cfg: dict | None) -> dict[str, tuple[str, torch.Tensor]]:
@@ -76,48 +100,6 @@ def in_distribution_deletion(input_type: str) -> str:
 def curve_names(per_run: dict[str, dict]) -> list[str]:
     """The causal curves the study computed (the same for every run and method)."""
     return [name for name in CURVES if name in next(iter(per_run.values()))[REFERENCE]]
-
-
-def validate_settings(cfg: DictConfig) -> None:
-    """Check the ``explain`` group (the pipeline checks it before its checkpoints exist)."""
-    e = cfg.explain
-    for key in ("step", "bootstrap", "examples", "smoothgrad_samples", "ig_steps", "perturbation_stride"):
-        require_positive_int(e[key], f"explain.{key}")
-    require_positive_int(e.states, "explain.states")
-    require_positive_int(e.max_states_per_episode, "explain.max_states_per_episode")
-    require_collected_frames(e.collected_frames, "explain.collected_frames")
-    if e.states < 2:
-        raise ConfigError("explain.states must be at least 2 (the intervals resample states)")
-    if e.collected_frames < e.states:
-        raise ConfigError(f"explain.collected_frames ({e.collected_frames}) must be at least explain.states "
-                          f"({e.states})")  # fmt: skip
-    require_choices(e.methods, METHODS, "explain.methods")
-    if REFERENCE not in e.methods:
-        raise ConfigError(f"explain.methods must include {REFERENCE!r}, the map the baselines are compared with")
-    for key in ("temperature", "smoothgrad_noise", "perturbation_sigma", "perturbation_blur_sigma"):
-        if not e[key] > 0:
-            raise ConfigError(f"explain.{key} must be positive, got {e[key]!r}")
-    if not 0 <= e.epsilon <= 1:
-        raise ConfigError(f"explain.epsilon must be in [0, 1], got {e.epsilon}")
-    g = e.ground_truth
-    for key in ("states", "min_pixels", "max_per_episode", "max_episodes"):
-        require_positive_int(g[key], f"explain.ground_truth.{key}")
-    if g.states < 2:
-        raise ConfigError("explain.ground_truth.states must be at least 2 (the intervals resample states)")
-    if isinstance(g.dilation, bool) or not isinstance(g.dilation, int) or g.dilation < 0:
-        raise ConfigError(f"explain.ground_truth.dilation must be a number of pixels >= 0, got {g.dilation!r}")
-    if not g.max_distance_m > 0:
-        raise ConfigError(f"explain.ground_truth.max_distance_m must be positive, got {g.max_distance_m!r}")
-    s = e.sanity
-    for key in ("states", "epochs"):
-        require_positive_int(s[key], f"explain.sanity.{key}")
-    require_collected_frames(s.frames, "explain.sanity.frames")
-    milestones = list(s.milestones)
-    for m in milestones:
-        require_positive_int(m, "explain.sanity.milestones")
-    if milestones != sorted(set(milestones)) or (milestones and milestones[-1] >= s.epochs):
-        raise ConfigError(f"explain.sanity.milestones must be increasing epochs below explain.sanity.epochs "
-                          f"({s.epochs}), got {milestones}")  # fmt: skip
 
 
 def spread_states(dqn: NavQNetwork, env_cfg: dict, e: DictConfig, seed: int):
@@ -178,7 +160,7 @@ def method_options(e: DictConfig, seed: int) -> dict:
 
 
 def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch.Tensor, subgoals: torch.Tensor,
-                        cfg: DictConfig, env_cfg: dict | None = None) -> dict:  # fmt: skip
+                        cfg: ExplainJob, env_cfg: dict | None = None) -> dict:  # fmt: skip
     """Per method: all maps, seconds per map, and per causal curve (:func:`curve_substrates` of the
     run's ``env_cfg``) the per-state AUCs (N, 4) and mean curve."""
     e = cfg.explain
@@ -195,7 +177,7 @@ def faithfulness_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch
     return results
 
 
-def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, cfg: DictConfig
+def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, cfg: ExplainJob
                         ) -> tuple[DecisiveStates, dict[str, torch.Tensor], dict]:  # fmt: skip
     """The decisive-obstacle states of one DQN, every method's maps on them, and their scores: the
     pointing game and mass ratio (:func:`~abn_torchrl.explain.ground_truth.score_methods`), and the
@@ -249,7 +231,7 @@ def ground_truth_target(scores: dict) -> dict:
 
 def paper_figures_of_run(dqn: NavQNetwork, branch: AttentionBranch, images: torch.Tensor, subgoals: torch.Tensor,
                          attention: torch.Tensor, truth: DecisiveStates, truth_attention: torch.Tensor | None,
-                         env_cfg: dict, cfg: DictConfig, run_dir: Path) -> dict:  # fmt: skip
+                         env_cfg: dict, cfg: ExplainJob, run_dir: Path) -> dict:  # fmt: skip
     """Fig. 4 (per-action thirds, by nearest-obstacle side, and by decisive-item side), its figure, and
     Fig. 5 (sub-goal sweep) as numbers, for one run's attention maps."""
     actions = dqn(images, subgoals).argmax(-1).numpy()
@@ -295,7 +277,7 @@ def paper_figures_table(figures: dict) -> str:
 
 
 def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, images: torch.Tensor,
-                 subgoals: torch.Tensor, picks: torch.Tensor, cfg: DictConfig) -> dict:  # fmt: skip
+                 subgoals: torch.Tensor, picks: torch.Tensor, cfg: ExplainJob) -> dict:  # fmt: skip
     """Spearman correlation between each method's maps and those of a randomised model: (a) the
     branch re-initialised; (b) the DQN trunk re-initialised and a branch retrained on its actions;
     VisualBackProp and Grad-CAM on the randomised-trunk DQN. Over the first ``sanity.states``
@@ -329,7 +311,7 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
     return result | {"figure_pairs": pairs}
 
 
-def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: DictConfig) -> tuple[dict, dict]:
+def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: ExplainJob) -> tuple[dict, dict]:
     """Mean AUC with a 95 % interval per method, mode and score over all runs' states (whole
     episodes resampled within each run), and the paired comparison of the attention map with every
     other method (Wilcoxon on per-episode mean differences). ``episodes`` holds each run's episode
@@ -371,7 +353,7 @@ def unique_episodes(episodes: dict[str, np.ndarray]) -> np.ndarray:
     return np.concatenate(out)
 
 
-def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: DictConfig) -> tuple[dict, dict]:
+def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: ExplainJob) -> tuple[dict, dict]:
     """Per run: mean AUC with its own episode-bootstrap interval; per method, mode and score: the
     spread of the run means across runs (their mean, standard deviation, min and max)."""
     e = cfg.explain
@@ -531,15 +513,15 @@ def sanity_table(sanity: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def explain(cfg: DictConfig, run_dir: Path) -> dict:
+def explain(cfg: ExplainJob, run_dir: Path) -> dict:
     """The explanation-quality study of ``cfg.runs`` into ``run_dir``; returns what ``explain.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
     e = cfg.explain
     per_run, sanity, meta, episodes, ground_truth, figures = {}, {}, {}, {}, {}, {}
     for name, run in cfg.runs.items():
-        dqn, train_cfg = load_dqn_network(run.dqn)
+        dqn, train_cfg = load_dqn_network(run["dqn"])
         dqn.requires_grad_(False)
-        branch = load_branch(run.branch, dqn)
+        branch = load_branch(run["branch"], dqn)
         env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
         states = spread_states(dqn, env_cfg, e, cfg.seed)
         images, subgoals = states["image"], states["subgoal_features"]
@@ -568,8 +550,8 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
                                outlines=truth.masks[shown].numpy())  # fmt: skip
         figures[name] = paper_figures_of_run(dqn, branch, images, subgoals, per_run[name][REFERENCE]["maps"], truth,
                                              truth_maps.get(REFERENCE), env_cfg, cfg, run_dir / name)  # fmt: skip
-        meta[name] = {"dqn": str(run.dqn), "branch": str(run.branch), "input": env_cfg["input"], "states": len(images),
-                      "episodes": len(np.unique(episodes[name]))}  # fmt: skip
+        meta[name] = {"dqn": str(run["dqn"]), "branch": str(run["branch"]), "input": env_cfg["input"],
+                      "states": len(images), "episodes": len(np.unique(episodes[name]))}  # fmt: skip
 
     intervals, paired = pooled_statistics(per_run, episodes, cfg)
     by_run, spread = per_run_statistics(per_run, episodes, cfg)
@@ -593,7 +575,7 @@ def explain(cfg: DictConfig, run_dir: Path) -> dict:
         "paper_figures": figures, "sanity": sanity, "seconds_per_map": seconds,
         "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
                             for mode in modes} for m in e.methods},
-        "config": OmegaConf.to_container(cfg, resolve=True),
+        "config": cfg.to_dict(),
     }  # fmt: skip
     table = auc_table(intervals, paired, by_run, spread, seconds, episodes)
     write_text_atomic(

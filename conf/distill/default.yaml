@@ -1,4 +1,8 @@
 # The attention-branch distillation (see docs/attention.md).
+defaults:
+  - schema                 # abn_torchrl.schemas: types and unknown keys at composition, ranges at start-up
+  - _self_
+
 frames: 20000              # states collected by running the DQN
 epsilon: 0.05              # random actions while collecting, for coverage (labels stay the DQN's argmax)
 val_fraction: 0.1          # share of episodes held out for validation

@@ -1,4 +1,8 @@
 # Explanation quality (python -m abn_torchrl.explain; see docs/explain.md).
+defaults:
+  - schema                 # abn_torchrl.schemas: types and unknown keys at composition, ranges at start-up
+  - _self_
+
 states: 1000               # held-out states per DQN, visited by running it
 max_states_per_episode: 40 # at most this many of one episode, evenly spaced (a greedy loop is one long episode)
 collected_frames: 4000     # consecutive frames run to pick them from (at most 500 or a multiple of 500)

@@ -1,4 +1,8 @@
 # The real proxy's SegNet and its training (see docs/sim_to_real.md).
+defaults:
+  - schema                 # abn_torchrl.schemas: types and unknown keys at composition, ranges at start-up
+  - _self_
+
 channels: [16, 32, 64]       # encoder stage widths (3 max-pools: 64 px -> 8 px); the decoder mirrors them
 convs_per_stage: 2           # conv-BN-ReLU blocks per stage
 train_images: 652            # the paper's 652 annotated images, rendered from the real proxy with labels

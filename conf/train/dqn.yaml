@@ -1,4 +1,8 @@
 # DQN training (python -m abn_torchrl.train_dqn). Frames are env steps summed over workers.
+defaults:
+  - schema                 # abn_torchrl.schemas: types and unknown keys at composition, ranges at start-up
+  - _self_
+
 frames: 300000
 max_minutes: null            # stop (evaluate, checkpoint) once training has run this long, whatever train.frames says
 num_workers: 2               # collector workers (one SAPIEN scene each); 1 with multisync = in-process Collector

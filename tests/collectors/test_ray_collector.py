@@ -17,6 +17,7 @@ from torchrl.modules import EGreedyModule
 
 import abn_torchrl.train_dqn
 from abn_torchrl.agents import build_network, load_dqn
+from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import load_checkpoint
 from abn_torchrl.collectors import CollectorError, make_collector, ray_init_config, sync_weights
 from abn_torchrl.modules import make_q_actor
@@ -76,7 +77,7 @@ def test_ray_batches_have_the_multisync_structure_and_follow_the_weights(compose
 
 def test_a_short_training_collects_with_ray(compose_config, local_ray, tmp_path):
     cfg = compose_config("train_dqn", [*TINY, "train.collector=ray", "train.num_workers=1", "train.frames=128"])
-    validate(cfg)
+    check_config(cfg, validate)
     summary = train(cfg, tmp_path)
     assert summary["frames"] == 128 and summary["updates"] > 0
     _, saved = load_dqn(tmp_path / "checkpoints" / "dqn.pt")

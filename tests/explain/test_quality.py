@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 import torch
 
+from abn_torchrl.app import check_config
 from abn_torchrl.config import ConfigError
 from abn_torchrl.explain.__main__ import validate
-from abn_torchrl.explain.quality import SCORES, explain, faithfulness_of_run
+from abn_torchrl.explain.quality import SCORES, ExplainJob, explain, faithfulness_of_run
 from abn_torchrl.explain.saliency import METHODS
 
 SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_states_per_episode=10",
@@ -30,8 +31,8 @@ def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
 
 def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_dqn_run, tiny_distill_run, tmp_path):
     cfg = compose_config("explain", runs(tiny_dqn_run, tiny_distill_run) + SMALL)
-    validate(cfg)
-    explain(cfg, tmp_path)
+    check_config(cfg, validate)
+    explain(ExplainJob.from_config(cfg), tmp_path)
     saved = json.loads((tmp_path / "explain.json").read_text())
     assert set(saved["auc"]) == set(METHODS) and set(saved["paired_with_attention"]) == set(METHODS) - {"attention"}
     for method in METHODS:
@@ -117,7 +118,9 @@ def test_deleting_the_attended_pixels_drops_the_dqns_score_and_inserting_them_ra
     cfg = compose_config("explain", ["explain.methods=[attention,random]", "explain.step=8"])
     images = 0.5 * torch.rand(12, 3, 16, 16, generator=torch.Generator().manual_seed(0))  # dim but for the patch
     images[:, :, 4:8, 8:12] = 1.0
-    results = faithfulness_of_run(RegionDQN(), PatchBranch(), images, torch.zeros(12, 2), cfg, {"input": "semantic"})
+    results = faithfulness_of_run(
+        RegionDQN(), PatchBranch(), images, torch.zeros(12, 2), ExplainJob.from_config(cfg), {"input": "semantic"}
+    )
     dqn_probability = SCORES.index("dqn_probability")
     auc = {(m, mode): results[m][mode]["auc"][:, dqn_probability].mean() for m in ("attention", "random")
            for mode in ("deletion", "insertion", "deletion_floor")}  # fmt: skip
@@ -151,10 +154,10 @@ BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", 
 @pytest.mark.parametrize(("override", "key"), BAD)
 def test_bad_explain_configs_fail_fast(compose_config, override, key):
     with pytest.raises(ConfigError, match=key):
-        validate(compose_config("explain", [override]))
+        check_config(compose_config("explain", [override]), validate)
 
 
 def test_default_runs_are_the_three_semantic_seeds(compose_config):
     cfg = compose_config("explain", [])
     assert list(cfg.runs) == ["seed0", "seed1", "seed2"]
-    validate(cfg)
+    check_config(cfg, validate)
