@@ -115,6 +115,8 @@ class TrainConfig:
     eps_frames: int = MISSING
     eval_every_frames: int = MISSING
     eval_episodes: int = MISSING
+    select_top_k: int = MISSING
+    select_episodes: int = MISSING
     checkpoint_every_frames: int = MISSING
     logger: str = MISSING
     torch_threads: int = MISSING
@@ -126,6 +128,10 @@ class TrainConfig:
                                  "target_update_interval eval_every_frames eval_episodes checkpoint_every_frames "
                                  "torch_threads eps_frames n_steps")  # fmt: skip
         _above_zero(self, "train", "lr grad_clip soft_update_tau")
+        if self.select_top_k < 0:
+            raise ValueError(f"train.select_top_k must be 0 (off) or a number of checkpoints, got {self.select_top_k}")
+        if self.select_top_k:
+            require_positive_int(self.select_episodes, "train.select_episodes")
         if self.max_minutes is not None and not self.max_minutes > 0:
             raise ValueError(f"train.max_minutes must be positive or null, got {self.max_minutes!r}")
         if not 0 < self.gamma < 1:

@@ -33,7 +33,7 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers import get_logger
 from tqdm import tqdm
 
-from abn_torchrl.agents import build_network, stored_config
+from abn_torchrl.agents import build_network, load_dqn, stored_config
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
@@ -55,8 +55,10 @@ CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon",
 # a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
 # RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
 TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
+SELECTION_SEED_OFFSET = 500_000  # the final selection's episodes: eval_seed + this + i, apart from the periodic ones
 RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "train.collector", "train.ray",
-                  "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames")  # fmt: skip
+                  "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames",
+                  "train.select_episodes")  # fmt: skip
 
 
 def validate(cfg: DictConfig) -> None:
@@ -73,6 +75,11 @@ def validate(cfg: DictConfig) -> None:
         raise ConfigError(f"seed ({cfg.seed}) must be in [0, eval_seed - train.frames - train.num_workers]: "
                           f"training episode seeds (seed + frames done + worker) stay below eval_seed "
                           f"({cfg.eval_seed})")  # fmt: skip
+    selection = SELECTION_SEED_OFFSET + t.select_episodes if t.select_top_k else 0
+    last_eval_seed = cfg.eval_seed + max(t.eval_episodes, selection)
+    if "seeds" in cfg and last_eval_seed > cfg.seeds.navigation:
+        raise ConfigError(f"eval_seed ({cfg.eval_seed}): the periodic evaluation and the final selection run episodes "
+                          f"up to {last_eval_seed}, into seeds.navigation ({cfg.seeds.navigation})")  # fmt: skip
 
 
 def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = None):
@@ -125,7 +132,8 @@ def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
 @dataclass
 class TrainState:
     """What a run has done besides its modules' weights: frames, optimiser steps, training wall time,
-    the best periodic evaluation so far and the last one (with the frame count it ran at)."""
+    the best periodic evaluation so far and the last one (with the frame count it ran at), the kept
+    candidate checkpoints (``train.select_top_k``) and the final selection among them."""
 
     frames: int = 0
     updates: int = 0
@@ -133,6 +141,8 @@ class TrainState:
     best: dict = field(default_factory=lambda: {"success_rate": -1.0, "frames": 0})
     eval: dict = field(default_factory=dict)
     evaluated_at: int | None = None
+    candidates: list = field(default_factory=list)
+    selection: dict = field(default_factory=dict)
 
     def state_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -231,11 +241,14 @@ def restore(cfg: DictConfig, run_dir: Path, learner: Learner, state: TrainState)
 
 class PeriodicEvaluation:
     """Greedy trials on the fixed held-out seeds (``eval_seed + i``), logged at the run's frame count; a new
-    best success rate is saved as ``best.pt``."""
+    best success rate is saved as ``best.pt``. With ``train.select_top_k`` the k best evaluated checkpoints
+    are kept, and :meth:`select` re-evaluates them on fresh episodes: a few periodic episodes make the best
+    of many evaluations a lucky draw more often than the best agent."""
 
-    def __init__(self, cfg: DictConfig, env_cfg: dict, logger, best_path: Path) -> None:
+    def __init__(self, cfg: DictConfig, env_cfg: dict, logger, checkpoints: Path) -> None:
         self.env, self.seeds = make_env(env_cfg), [cfg.eval_seed + i for i in range(cfg.train.eval_episodes)]
-        self.cfg, self.logger, self.best_path = cfg, logger, best_path
+        self.cfg, self.logger = cfg, logger
+        self.best_path, self.candidates_dir = checkpoints / "best.pt", checkpoints / "candidates"
 
     def __call__(self, learner: Learner, state: TrainState) -> None:
         with torch.no_grad():
@@ -247,6 +260,35 @@ class PeriodicEvaluation:
             state.best = {"success_rate": metrics["success_rate"], "frames": state.frames,
                           "wall_time_s": state.wall_time_s}  # fmt: skip
             save_run(self.best_path, learner, state, self.cfg)
+        if self.cfg.train.select_top_k:
+            self.keep_candidate(learner, state, metrics)
+
+    def keep_candidate(self, learner: Learner, state: TrainState, metrics: dict) -> None:
+        """Save this evaluation's checkpoint if it ranks in the top ``select_top_k`` so far (success, then SPL)."""
+        entry = {"frames": state.frames, "success_rate": metrics["success_rate"], "spl": metrics["spl"],
+                 "path": str(self.candidates_dir / f"frames_{state.frames:09d}.pt")}  # fmt: skip
+        ranked = sorted([*state.candidates, entry], key=lambda c: (c["success_rate"], c["spl"]), reverse=True)
+        state.candidates = ranked[: self.cfg.train.select_top_k]
+        if entry in state.candidates:
+            save_run(Path(entry["path"]), learner, state, self.cfg)
+        for dropped in ranked[self.cfg.train.select_top_k :]:
+            Path(dropped["path"]).unlink(missing_ok=True)
+
+    def select(self, state: TrainState) -> None:
+        """Re-evaluate the kept candidates on ``select_episodes`` fresh episodes (``eval_seed + 500000 + i``) and
+        copy the best (success, then SPL) to ``best.pt``; ``state.selection`` records every candidate's scores."""
+        n = self.cfg.train.select_episodes
+        seeds = [self.cfg.eval_seed + SELECTION_SEED_OFFSET + i for i in range(n)]
+        scored = []
+        for candidate in tqdm(state.candidates, desc=f"select best.pt on {n} episodes", unit="checkpoint"):
+            actor, _ = load_dqn(candidate["path"])
+            with torch.no_grad():
+                metrics = summarize(run_trials(self.env, actor, seeds))
+            scored.append(candidate | {"reevaluated": {key: metrics[key] for key in ("success_rate", "spl", "trials")}})
+        chosen = max(scored, key=lambda c: (c["reevaluated"]["success_rate"], c["reevaluated"]["spl"]))
+        copy_atomic(Path(chosen["path"]), self.best_path)
+        state.selection = {"frames": state.frames, "episodes": n, "chosen_frames": chosen["frames"],
+                           "candidates": scored}  # fmt: skip
 
 
 def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: DictConfig, logger,
@@ -293,7 +335,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     if state.frames >= t.frames:
         print(f"already trained for {state.frames} frames (train.frames={t.frames})")
     logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
-    evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints / "best.pt")
+    evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints)
     collector = None
     if t.frames > state.frames:
         # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
@@ -336,11 +378,13 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             collector.shutdown()
     if state.evaluated_at != state.frames:
         evaluate(learner, state)
+    if t.select_top_k and state.candidates and state.selection.get("frames") != state.frames:
+        evaluate.select(state)
     save_run(checkpoints / "dqn.pt", learner, state, cfg)
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
     summary = {"frames": state.frames, "updates": state.updates, "wall_time_s": state.wall_time_s,
-               "eval": state.eval, "best": state.best,
+               "eval": state.eval, "best": state.best, "selection": state.selection,
                "timing_since_start": timing,  # of this process: a resumed run counts from the resume
                "checkpoint": str(checkpoints / "dqn.pt"), "best_checkpoint": str(checkpoints / "best.pt")}  # fmt: skip
     write_text_atomic(run_dir / "train.json", json.dumps(summary, indent=2))

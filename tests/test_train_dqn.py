@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 import torch
 import yaml
@@ -191,11 +193,21 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
         ("env.appearance=real", "env.appearance"),
         ("train.n_steps=0", "train.n_steps"),
         ("train.max_minutes=0", "train.max_minutes"),
+        ("train.select_top_k=-1", "train.select_top_k"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         check_config(compose_config("train_dqn", [override]), validate)
+
+
+def test_the_final_selection_needs_episodes_below_the_navigation_seeds(compose_config):
+    selecting = ["train.select_top_k=3"]
+    with pytest.raises(ConfigError, match=r"train\.select_episodes must be a positive integer"):
+        check_config(compose_config("train_dqn", [*selecting, "train.select_episodes=0"]), validate)
+    with pytest.raises(ConfigError, match=r"up to 2100050, into seeds\.navigation \(2000000\)"):
+        check_config(compose_config("train_dqn", [*selecting, "eval_seed=1600000"]), validate)
+    check_config(compose_config("train_dqn", ["eval_seed=1600000"]), validate)  # no selection: its 10 episodes fit
 
 
 def test_ray_collector_actors_must_fit_a_local_ray(compose_config):
@@ -267,3 +279,18 @@ def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced(compos
     assert unsynced["action"].unique().numel() > 1  # the learner's changes are not read in place
     assert egreedy.eps.item() == 0.0
     assert (after["action"] == 2).all()
+
+
+def test_best_pt_is_the_top_candidate_reevaluated_on_fresh_episodes(compose_config, tmp_path):
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1", "train.eval_every_frames=32",
+                                       "train.select_top_k=2", "train.select_episodes=2"])  # fmt: skip
+    check_config(cfg, validate)
+    summary = train(cfg, tmp_path)
+    candidates = sorted((tmp_path / "checkpoints" / "candidates").iterdir())
+    selection = summary["selection"]
+    assert len(candidates) == len(selection["candidates"]) == 2  # 4 evaluations, the 2 best kept
+    assert {c["path"] for c in selection["candidates"]} == {str(p) for p in candidates}
+    assert all(c["reevaluated"]["trials"] == 2 for c in selection["candidates"])
+    chosen = next(c for c in selection["candidates"] if c["frames"] == selection["chosen_frames"])
+    assert (tmp_path / "checkpoints" / "best.pt").read_bytes() == Path(chosen["path"]).read_bytes()
+    assert load_checkpoint(tmp_path, "dqn")["selection"] == selection  # a resume does not select again

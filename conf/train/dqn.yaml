@@ -35,6 +35,8 @@ eps_end: 0.1
 eps_frames: 100000
 eval_every_frames: 25000
 eval_episodes: 10
+select_top_k: 0              # > 0: keep the k best periodically evaluated checkpoints and, at the end, re-evaluate them
+select_episodes: 50          # on this many fresh episodes: the best of them becomes best.pt (0: best.pt is the best periodic one)
 checkpoint_every_frames: 25000
 logger: csv                  # csv | tensorboard
 torch_threads: 1             # per process; 2 CPUs are shared with the collector workers
