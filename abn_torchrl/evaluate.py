@@ -22,6 +22,8 @@ import hydra
 import numpy as np
 import torch
 from omegaconf import DictConfig, ListConfig, OmegaConf
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+from torchrl.modules import EGreedyModule
 from tqdm import tqdm
 
 from abn_torchrl.agents import checked_load, load_dqn, load_segnet, training_seeds, validate_real_proxy
@@ -89,6 +91,12 @@ def column_env(env: Mapping | DictConfig, column: str, homes: Mapping, real_prox
     return OmegaConf.merge(env, {"layout": layout}, real_proxy_env if column == "real" else {})
 
 
+def epsilon_greedy(policy: Callable, action_spec, epsilon: float) -> Callable:
+    """``policy`` with its action replaced by a random one with probability ``epsilon`` (torch's generator)."""
+    explore = EGreedyModule(action_spec, eps_init=epsilon, eps_end=epsilon)
+    return lambda tensordict: explore(policy(tensordict))
+
+
 def evaluate_policy(
     agent: str,
     policy: Callable | str,
@@ -100,11 +108,14 @@ def evaluate_policy(
     run_dir: Path,
     segnet_path: str | None = None,
     reliance: Mapping | None = None,
+    epsilon: float = 0.0,
 ) -> dict:
     """``trials`` episodes of ``policy`` (a name of ``BASELINES``: that camera-less row) from episode seeds
     ``seed, seed + 1, ...`` in ``env_cfg`` (a real-proxy config for ``column="real"``); writes
     trajectory plots; returns metrics and trials. Given ``reliance`` (``max_distance_m``,
-    ``min_pixels``), also measures the policy's camera reliance (:class:`CameraReliance`)."""
+    ``min_pixels``), also measures the policy's camera reliance (:class:`CameraReliance`). With
+    ``epsilon`` > 0 a random action replaces the greedy one with that probability (drawn from torch's
+    generator seeded by the episode seed, so a trial repeats); camera reliance stays on the greedy actions."""
     env_dict = OmegaConf.to_container(env_cfg, resolve=True)
     segnet = load_segnet(segnet_path)[0] if segnet_path and env_cfg.input == "semantic" else None
     env = make_real_proxy_env(env_dict, segnet) if column == "real" else make_env(env_dict)
@@ -112,10 +123,12 @@ def evaluate_policy(
     if isinstance(policy, str):
         policy = baseline_policy(policy, env)
     probe = CameraReliance(policy, env, **reliance) if reliance else None
+    acting = epsilon_greedy(probe or policy, env.action_spec, epsilon) if epsilon else probe or policy
     results, plotted = [], {}
-    with torch.no_grad():
+    with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
         for episode_seed in tqdm(range(seed, seed + trials), desc=f"evaluate {agent} ({column})", unit="trial"):
-            trial = run_trial(env, probe or policy, episode_seed)
+            torch.manual_seed(episode_seed)
+            trial = run_trial(env, acting, episode_seed)
             results.append(trial)
             layout = trial["layout"]
             if plotted.get(layout, 0) < plots_per_layout:
@@ -131,7 +144,7 @@ def evaluate_policy(
     env.close()
     layouts = sorted({t["layout"] for t in results})
     result = {
-        "agent": agent, "input": env_cfg.input, "column": column, "appearance": env_cfg.appearance,
+        "agent": agent, "input": env_cfg.input, "column": column, "appearance": env_cfg.appearance, "epsilon": epsilon,
         "layouts": list(env_cfg.layout), "segnet": str(segnet_path) if segnet is not None else None,
         **summarize(results),
         "per_layout": {name: summarize([t for t in results if t["layout"] == name]) for name in layouts},
@@ -155,16 +168,19 @@ def evaluate_checkpoint(
     overrides: Mapping | None = None,
     real_proxy: Mapping | None = None,
     reliance: Mapping | None = None,
+    epsilon: float = 0.0,
 ) -> dict:
     """One checkpoint in one column: its own env config updated with ``overrides`` in the column's
     homes (``homes``: seen and unseen layout names); ``real`` needs ``real_proxy`` (``{"env": {...},
-    "segnet": PATH}``, see ``conf/real_proxy``). ``reliance`` as for :func:`evaluate_policy`."""
+    "segnet": PATH}``, see ``conf/real_proxy``). ``reliance`` and ``epsilon`` as for :func:`evaluate_policy`;
+    an epsilon-greedy agent's name ends in ``_eps<epsilon>``."""
     actor, train_cfg = load_dqn(path)
     proxy_env = real_proxy["env"] if real_proxy else None
     env_cfg = column_env(OmegaConf.merge(train_cfg.env, overrides or {}), column, homes, proxy_env)
     segnet = real_proxy["segnet"] if column == "real" else None
-    result = evaluate_policy(agent_name(path), actor, env_cfg, column, trials, seed, plots_per_layout, run_dir,
-                             segnet, reliance)  # fmt: skip
+    name = agent_name(path) + (f"_eps{epsilon:g}" if epsilon else "")
+    result = evaluate_policy(name, actor, env_cfg, column, trials, seed, plots_per_layout, run_dir, segnet, reliance,
+                             epsilon)  # fmt: skip
     return {"checkpoint": str(path), **result}
 
 
@@ -265,6 +281,8 @@ def validate(cfg: DictConfig) -> None:
     require_positive_int(cfg.trials, "trials")
     require_positive_int(cfg.real_trials_in_table, "real_trials_in_table")
     require_positive_int(cfg.torch_threads, "torch_threads")
+    if not 0 <= require_number(cfg.epsilon, "epsilon") < 1:
+        raise ConfigError(f"epsilon must be in [0, 1), got {cfg.epsilon!r}")
     if isinstance(cfg.seed, bool) or not isinstance(cfg.seed, int) or cfg.seed < 0:
         raise ConfigError(f"seed must be a non-negative integer, got {cfg.seed!r}")
     columns = require_choices(cfg.columns, COLUMNS, "columns")
@@ -311,7 +329,8 @@ def run(cfg: DictConfig, run_dir: Path) -> str:
     for column in cfg.columns:
         for path in checkpoints_of(cfg):
             results.append(evaluate_checkpoint(path, column, cfg.trials, cfg.seed, plots, run_dir, homes, overrides,
-                                               real_proxy, reliance if column == "seen" else None))  # fmt: skip
+                                               real_proxy, reliance if column == "seen" else None,
+                                               cfg.epsilon))  # fmt: skip
         for name in cfg.baselines or []:
             results.append(evaluate_baseline(name, OmegaConf.merge(cfg.env, overrides), column, cfg.trials,
                                              cfg.seed, plots, run_dir, homes, real_proxy))  # fmt: skip

@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SUMMARY = re.compile(r"=+ (?P<counts>.*?) in (?P<seconds>[\d.]+)s")
+SUMMARY = re.compile(r"(?P<counts>\d+ (?:passed|failed)[^\n]*?) in (?P<seconds>[\d.]+)s")
 
 
 def run_suite(commit: str, worktree: Path) -> dict:

@@ -19,6 +19,8 @@ reliance:                    # camera reliance, on the seen column's trials: of 
   max_distance_m: 1.5        # nearer than this, the share whose greedy action changes when the same pose
   min_pixels: 8              # is rendered without the clutter
 trials: 50                   # the paper's 50 simulated trials, per column
+epsilon: 0.0                 # > 0: each step's action is random with this probability (the Nature DQN evaluated at 0.05);
+                             # seeded by the episode seed; the agents' names end in _eps<epsilon>; baselines stay scripted
 real_trials_in_table: 10     # Table I's Real column counts the first 10 real-proxy trials (the paper's 10 real
                              # runs); navigation.md also gives every trial of both columns
 seed: ${seeds.navigation}    # held-out episode seeds seed, seed+1, ... (the same in both columns): disjoint from

@@ -161,3 +161,13 @@ def test_a_runs_best_and_last_checkpoints_get_different_names(tmp_path):
     assert agent_name(run / "dqn.pt") == agent_name(run.parent) == "v11_sem"
     assert agent_name(run / "best.pt") == "v11_sem_best"
     assert agent_name(tmp_path / "dqn_rgb.pt") == "dqn_rgb"
+
+
+def test_epsilon_greedy_trials_repeat_for_a_seed_and_leave_the_greedy_path(tiny_dqn_run, tmp_path):
+    checkpoint = str(tiny_dqn_run / "checkpoints" / "dqn.pt")
+    noisy, again, greedy = (evaluate_checkpoint(checkpoint, "seen", 2, 2000000, 0, tmp_path / name, HOMES,
+                                                epsilon=epsilon)
+                            for name, epsilon in (("a", 0.5), ("b", 0.5), ("greedy", 0.0)))  # fmt: skip
+    assert noisy["trials_detail"] == again["trials_detail"]  # the random actions are seeded by the episode
+    assert noisy["agent"] == greedy["agent"] + "_eps0.5" and noisy["epsilon"] == 0.5
+    assert noisy["trials_detail"] != greedy["trials_detail"]  # other actions: other returns and paths
