@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from abn_torchrl.checkpoint import CheckpointError
 from abn_torchrl.collectors import CollectorError
@@ -16,10 +16,11 @@ from abn_torchrl.schemas import GROUP_SCHEMAS, checked
 
 
 def check_config(cfg: DictConfig, validate: Callable[[DictConfig], None]) -> None:
-    """Every config group against its schema (``abn_torchrl.schemas``), then the app's ``validate`` for
-    what needs its own keys, more than one group or a checkpoint; a :class:`ConfigError` names the key."""
+    """Every config group the app composes against its schema (``abn_torchrl.schemas``; a preset's keys of a
+    group the app does not use are not its config), then the app's ``validate`` for what needs its own keys,
+    more than one group or a checkpoint; a :class:`ConfigError` names the key."""
     for group, schema in GROUP_SCHEMAS.items():
-        if group in cfg:
+        if group in cfg and OmegaConf.get_type(cfg[group]) is schema:
             checked(schema, cfg[group], group)
     validate(cfg)
 

@@ -12,6 +12,7 @@ from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
+from abn_torchrl.app import check_config
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.schemas import GROUP_SCHEMAS, TrainConfig, checked
 
@@ -40,6 +41,14 @@ def test_every_apps_default_config_passes_its_groups_schemas(app):
     for group in groups:
         assert OmegaConf.get_type(cfg[group]) is GROUP_SCHEMAS[group]  # typed by Hydra at composition
         assert isinstance(checked(GROUP_SCHEMAS[group], cfg[group], group), GROUP_SCHEMAS[group])
+
+
+@pytest.mark.parametrize("preset", ["quick", "paper"])
+@pytest.mark.parametrize("app", ["abn_torchrl.train_dqn", "abn_torchrl.distill", "abn_torchrl.explain.__main__",
+                                 "abn_torchrl.pipeline"])  # the apps with a preset group  # fmt: skip
+def test_every_app_takes_the_presets(app, preset):
+    cfg = composed(app, [f"preset={preset}"])
+    check_config(cfg, lambda _: None)  # a preset's keys of a group the app does not compose are not its config
 
 
 @pytest.mark.parametrize(
