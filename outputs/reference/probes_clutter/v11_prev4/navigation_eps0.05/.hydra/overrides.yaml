@@ -1,0 +1,5 @@
+- checkpoint=/work/runs/v11_ckpts/v11_best.pt
+- epsilon=0.05
+- trials=50
+- columns=[seen,unseen]
+- baselines=[]

@@ -1,0 +1,4 @@
+- checkpoint=[/work/runs/v12_rgb_prev4/checkpoints/best.pt,/work/runs/v12_rgb_prev4/checkpoints/dqn.pt]
+- trials=50
+- columns=[seen,unseen]
+- baselines=[]
