@@ -1,0 +1,4 @@
+- checkpoint=/work/runs/v13_sem_prev16_proc/checkpoints/best.pt
+- trials=50
+- columns=[seen,unseen]
+- baselines=[]
