@@ -127,7 +127,8 @@ def evaluate_policy(
     results, plotted = [], {}
     with torch.no_grad(), set_exploration_type(ExplorationType.RANDOM):
         for episode_seed in tqdm(range(seed, seed + trials), desc=f"evaluate {agent} ({column})", unit="trial"):
-            torch.manual_seed(episode_seed)
+            if epsilon:
+                torch.manual_seed(episode_seed)
             trial = run_trial(env, acting, episode_seed)
             results.append(trial)
             layout = trial["layout"]
