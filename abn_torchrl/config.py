@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,20 @@ OmegaConf.register_new_resolver("abn.sum", lambda *values: sum(values), replace=
 
 class ConfigError(ValueError):
     """A configuration value that cannot work; the message names the key."""
+
+
+class StageJob:
+    """Base of a stage's inputs, a dataclass whose field names are config keys: the app builds it with
+    :meth:`from_config`, the pipeline from its own sub-trees."""
+
+    @classmethod
+    def from_config(cls, cfg: Mapping):
+        return cls(**{f.name: cfg[f.name] for f in dataclasses.fields(cls) if f.name in cfg})
+
+    def to_dict(self) -> dict:
+        """Plain values, as a result file records them."""
+        return {name: OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
+                for name, value in vars(self).items()}  # fmt: skip
 
 
 def require_positive_int(value: Any, key: str) -> int:

@@ -22,7 +22,7 @@ from abn_torchrl.agents import load_dqn_network
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import save_checkpoint
-from abn_torchrl.config import CONF_DIR, require_positive_int
+from abn_torchrl.config import CONF_DIR, StageJob, require_positive_int
 from abn_torchrl.distillation import (
     collect_dataset,
     split_by_episode,
@@ -39,7 +39,7 @@ from abn_torchrl.record import plot_learning_curves, read_csv_scalars
 
 
 @dataclass
-class DistillJob:
+class DistillJob(StageJob):
     """What a distillation reads: the DQN, the ``distill`` and ``maps`` groups, and the seed of the episodes,
     random actions, split and branch init (the app's config, or the pipeline's sub-trees)."""
 
@@ -48,10 +48,6 @@ class DistillJob:
     maps: DictConfig
     seed: int
     torch_threads: int = 1
-
-    @classmethod
-    def from_config(cls, cfg: DictConfig) -> DistillJob:
-        return cls(str(cfg.dqn_checkpoint), cfg.distill, cfg.maps, cfg.seed, cfg.torch_threads)
 
 
 def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, env_cfg: dict, cfg: DistillJob,

@@ -25,7 +25,14 @@ from abn_torchrl.agents import (
 )
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.config import CONF_DIR, ConfigError, require_choices, require_disjoint_seeds, require_positive_int
+from abn_torchrl.config import (
+    CONF_DIR,
+    ConfigError,
+    StageJob,
+    require_choices,
+    require_disjoint_seeds,
+    require_positive_int,
+)
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
 from abn_torchrl.explain.figures import save_rollout_gif
@@ -50,7 +57,7 @@ def validate(cfg: DictConfig) -> None:
 
 
 @dataclass
-class DemoJob:
+class DemoJob(StageJob):
     """What the demo reads: the semantic DQN and its branch, the real proxy (``env`` keys and ``segnet``), one
     episode per layout from ``seed``, and the GIFs' length, speed and map (the app's config, or the pipeline's)."""
 
@@ -63,11 +70,6 @@ class DemoJob:
     fps: int
     map_variant: str
     torch_threads: int = 1
-
-    @classmethod
-    def from_config(cls, cfg: DictConfig) -> DemoJob:
-        return cls(cfg.dqn_checkpoint, cfg.attention_checkpoint, cfg.real_proxy, cfg.layouts, cfg.seed, cfg.max_steps,
-                   cfg.fps, cfg.map_variant, cfg.torch_threads)  # fmt: skip
 
 
 def real_demo(cfg: DemoJob, run_dir: Path) -> dict:

@@ -77,7 +77,7 @@ def validate(cfg: DictConfig) -> None:
                           f"({cfg.eval_seed})")  # fmt: skip
     selection = SELECTION_SEED_OFFSET + t.select_episodes if t.select_top_k else 0
     last_eval_seed = cfg.eval_seed + max(t.eval_episodes, selection)
-    if "seeds" in cfg and last_eval_seed > cfg.seeds.navigation:
+    if last_eval_seed > cfg.seeds.navigation:
         raise ConfigError(f"eval_seed ({cfg.eval_seed}): the periodic evaluation and the final selection run episodes "
                           f"up to {last_eval_seed}, into seeds.navigation ({cfg.seeds.navigation})")  # fmt: skip
 
@@ -261,15 +261,17 @@ class PeriodicEvaluation:
                           "wall_time_s": state.wall_time_s}  # fmt: skip
             save_run(self.best_path, learner, state, self.cfg)
         if self.cfg.train.select_top_k:
-            self.keep_candidate(learner, state, metrics)
+            self.keep_candidate(learner, state, metrics, saved_as_best=state.best["frames"] == state.frames)
 
-    def keep_candidate(self, learner: Learner, state: TrainState, metrics: dict) -> None:
-        """Save this evaluation's checkpoint if it ranks in the top ``select_top_k`` so far (success, then SPL)."""
+    def keep_candidate(self, learner: Learner, state: TrainState, metrics: dict, saved_as_best: bool) -> None:
+        """Keep this evaluation's checkpoint if it ranks in the top ``select_top_k`` so far (success, then SPL)."""
         entry = {"frames": state.frames, "success_rate": metrics["success_rate"], "spl": metrics["spl"],
                  "path": str(self.candidates_dir / f"frames_{state.frames:09d}.pt")}  # fmt: skip
         ranked = sorted([*state.candidates, entry], key=lambda c: (c["success_rate"], c["spl"]), reverse=True)
         state.candidates = ranked[: self.cfg.train.select_top_k]
-        if entry in state.candidates:
+        if entry in state.candidates and saved_as_best:
+            copy_atomic(self.best_path, Path(entry["path"]))
+        elif entry in state.candidates:
             save_run(Path(entry["path"]), learner, state, self.cfg)
         for dropped in ranked[self.cfg.train.select_top_k :]:
             Path(dropped["path"]).unlink(missing_ok=True)

@@ -25,7 +25,7 @@ from abn_torchrl.agents import view_seeds
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import save_checkpoint
-from abn_torchrl.config import CONF_DIR, ConfigError, require_disjoint_seeds, require_positive_int
+from abn_torchrl.config import CONF_DIR, ConfigError, StageJob, require_disjoint_seeds, require_positive_int
 from abn_torchrl.envs import HomeNavEnv, follow_episode
 from abn_torchrl.envs.evaluation import trajectory_poses
 from abn_torchrl.envs.factory import split_env_config
@@ -195,7 +195,7 @@ def save_prediction_grid(filename: Path, net: SegNet, sets: dict[str, tuple[torc
 
 
 @dataclasses.dataclass
-class SegNetJob:
+class SegNetJob(StageJob):
     """What a SegNet training reads: the views' ``env`` with the ``real_proxy`` keys set over it, the ``segnet``
     group, and the seed of its weights, batches and augmentations (the app's config, or the pipeline's)."""
 
@@ -204,10 +204,6 @@ class SegNetJob:
     segnet: DictConfig
     seed: int
     torch_threads: int = 1
-
-    @classmethod
-    def from_config(cls, cfg: DictConfig) -> SegNetJob:
-        return cls(cfg.env, cfg.real_proxy, cfg.segnet, cfg.seed, cfg.torch_threads)
 
 
 def run(cfg: SegNetJob, run_dir: Path) -> dict:

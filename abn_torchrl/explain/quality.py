@@ -27,6 +27,7 @@ from tqdm import tqdm
 
 from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.atomic import write_text_atomic
+from abn_torchrl.config import StageJob
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.figures import save_per_action_average
@@ -55,7 +56,7 @@ CURVES = {"deletion": ("deletion", "zeros"), "insertion": ("insertion", "blur"),
 
 
 @dataclass
-class ExplainJob:
+class ExplainJob(StageJob):
     """What the study reads: the (dqn, branch) checkpoint pairs by name, the ``explain`` group, the ``distill``
     group (the sanity check retrains a branch with it), the ``maps`` group (the sub-goal sweep's distance)
     and the seed of its held-out episodes (the app's config, or the pipeline's sub-trees)."""
@@ -66,15 +67,6 @@ class ExplainJob:
     maps: DictConfig
     seed: int
     torch_threads: int = 1
-
-    @classmethod
-    def from_config(cls, cfg: DictConfig) -> ExplainJob:
-        return cls(cfg.runs, cfg.explain, cfg.distill, cfg.maps, cfg.seed, cfg.torch_threads)
-
-    def to_dict(self) -> dict:
-        """Plain values, as ``explain.json`` records them."""
-        return {name: OmegaConf.to_container(value, resolve=True) if OmegaConf.is_config(value) else value
-                for name, value in vars(self).items()}  # fmt: skip
 
 
 def curve_substrates(images: torch.Tensor, env_cfg: dict | None) -> dict[str, tuple[str, torch.Tensor]]:
