@@ -12,7 +12,7 @@ from torchrl.objectives import DQNLoss
 
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state
 from abn_torchrl.config import ConfigError
-from abn_torchrl.envs.factory import action_history, split_env_config
+from abn_torchrl.envs.factory import action_history, frame_stack, split_env_config
 from abn_torchrl.envs.real_proxy import require_held_out_look
 from abn_torchrl.modules import AttentionBranch, NavQNetwork, SegNet, make_q_actor
 from abn_torchrl.transforms import SelectInput
@@ -30,7 +30,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
     """The Q-network for ``cfg.env.input`` and ``cfg.model``."""
     env_config, transform = split_env_config(cfg.env)
     return NavQNetwork(
-        in_channels=SelectInput(transform["input"]).channels,
+        in_channels=SelectInput(transform["input"]).channels * frame_stack(transform),
         channels=tuple(cfg.model.channels),
         subgoal_channels=cfg.model.subgoal_channels,
         hidden=cfg.model.hidden,

@@ -54,8 +54,7 @@ from abn_torchrl.train_segnet import validate as validate_segnet
 
 
 def validate(cfg: DictConfig) -> None:
-    """Check the whole config before any stage starts."""
-    split_env_config(cfg.env)
+    """Check the whole config before any stage starts (the groups' schemas have run)."""
     require_choices(cfg.tour.layouts, available_layouts(), "tour.layouts")
     require_choices(cfg.evaluate.baselines, BASELINES, "evaluate.baselines")
     require_positive_int(cfg.tour.image_size, "tour.image_size")

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import importlib.util
 import os
-from dataclasses import dataclass, fields
+from dataclasses import asdict, dataclass, fields
 from typing import Any, TypeVar
 
 from hydra.core.config_store import ConfigStore
@@ -98,6 +98,7 @@ class TrainConfig:
     ray: RayConfig = MISSING
     frames_per_batch: int = MISSING
     buffer_size: int = MISSING
+    replay_images: str = MISSING
     batch_size: int = MISSING
     learning_starts: int = MISSING
     updates_per_batch: int = MISSING
@@ -146,6 +147,7 @@ class TrainConfig:
         if self.frames_per_batch % self.num_workers:
             raise ValueError(f"train.frames_per_batch ({self.frames_per_batch}) must divide by train.num_workers")
         require_choices([self.loss], ["l2", "smooth_l1", "l1"], "train.loss")
+        require_choices([self.replay_images], ["uint8", "float32"], "train.replay_images")
         require_choices([self.target_update], ["hard", "soft"], "train.target_update")
         require_choices([self.logger], ["csv", "tensorboard"], "train.logger")
         require_choices([self.collector], COLLECTORS, "train.collector")
@@ -384,9 +386,83 @@ class HomesConfig:
                     raise ValueError(f"homes.{name}: {err}") from None
 
 
+@dataclass
+class RewardsSchema:
+    """``env.rewards``: the types of :class:`~abn_torchrl.envs.core.Rewards` (which checks the values)."""
+
+    goal: float = MISSING
+    crash: float = MISSING
+    dist_scale: float = MISSING
+    step: float = MISSING
+    progress: str = MISSING
+
+
+@dataclass
+class ClutterSchema:
+    """``env.clutter``: the types of :class:`~abn_torchrl.envs.clutter.ClutterConfig` (which checks the values)."""
+
+    min_count: int = MISSING
+    max_count: int = MISSING
+    blocking: int = MISSING
+    kinds: list[str] = MISSING
+    lateral_m: float = MISSING
+    near_path_m: float = MISSING
+    keep_clear_m: float = MISSING
+    reach_margin_m: float = MISSING
+    max_tries: int = MISSING
+
+
+@dataclass
+class EnvSchema:
+    """``conf/env``: the transform options of :func:`~abn_torchrl.envs.make_env` and the fields of
+    :class:`~abn_torchrl.envs.core.HomeNavConfig` but ``sensors`` (from ``input`` and ``extra_sensors``).
+    The env's own dataclasses are frozen, and OmegaConf makes a frozen node read-only (no overrides), so
+    this is their mutable twin (``tests/test_schemas.py`` keeps the two in step);
+    :func:`~abn_torchrl.envs.factory.split_env_config` checks the values."""
+
+    input: str = MISSING
+    semantic_encoding: str = MISSING
+    subgoal_max_distance: float = MISSING
+    max_depth: float = MISSING
+    extra_sensors: list[str] = MISSING
+    previous_action: Any = MISSING  # false, true or a number of past actions
+    frame_stack: int = MISSING
+    layout: list[str] = MISSING
+    appearance: str = MISSING
+    image_size: int = MISSING
+    max_steps: int = MISSING
+    robot_radius: float = MISSING
+    robot_height: float = MISSING
+    forward_step: float = MISSING
+    turn_deg: float = MISSING
+    camera_height: float = MISSING
+    camera_pitch_deg: float = MISSING
+    camera_fov_deg: float = MISSING
+    subgoal_radius: float = MISSING
+    goal_radius: float = MISSING
+    planning_margin: float = MISSING
+    min_goal_distance: float = MISSING
+    subgoal_spacing: float = MISSING
+    planner_iterations: int = MISSING
+    planner_min_iterations: int = MISSING
+    planner_time_limit: float = MISSING
+    rewards: RewardsSchema = MISSING
+    jitter_m: float = MISSING
+    jitter_deg: float = MISSING
+    swap_prob: float = MISSING
+    plan_on_nominal_layout: bool = MISSING
+    clutter: ClutterSchema = MISSING
+    subgoal_track_radius: float = MISSING
+
+    def __post_init__(self) -> None:
+        from abn_torchrl.envs.factory import split_env_config
+
+        split_env_config(asdict(self))  # a ConfigError is a ValueError naming the key
+
+
 GROUP_SCHEMAS = {
-    "seeds": SeedsConfig, "train": TrainConfig, "model": ModelConfig, "distill": DistillConfig, "maps": MapsConfig,
-    "explain": ExplainConfig, "segnet": SegNetConfig, "homes": HomesConfig,
+    "env": EnvSchema, "seeds": SeedsConfig, "train": TrainConfig, "model": ModelConfig, "distill": DistillConfig,
+    "maps": MapsConfig, "explain": ExplainConfig, "segnet": SegNetConfig, "homes": HomesConfig,
 }  # fmt: skip
 for _group, _schema in GROUP_SCHEMAS.items():
     ConfigStore.instance().store(group=_group, name="schema", node=_schema)

@@ -41,13 +41,13 @@ from abn_torchrl.collectors import CollectorError, collect, make_collector, sync
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
-from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
 from abn_torchrl.transforms import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
+IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 with train.replay_images=uint8
 STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
@@ -62,8 +62,7 @@ RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "tra
 
 
 def validate(cfg: DictConfig) -> None:
-    """What the ``train`` and ``model`` schemas cannot check alone: the env, and seeds against frames."""
-    split_env_config(cfg.env)
+    """What the schemas cannot check alone: the training look, and seeds against frames."""
     if cfg.env.get("appearance", "sim") != "sim":
         raise ConfigError(f"env.appearance: DQNs train in the sim look; {cfg.env.appearance!r} is held out for the "
                           "real proxy (python -m abn_torchrl.evaluate)")  # fmt: skip
@@ -153,9 +152,24 @@ class TrainState:
             setattr(self, f.name, state.get(f.name, getattr(defaults, f.name)))
 
 
+def pack_images(transitions: TensorDictBase) -> TensorDictBase:
+    """The [0, 1] images of ``transitions`` as uint8 (x 255, rounded): a quarter of float32's memory."""
+    for key in IMAGE_KEYS:
+        transitions.set(key, transitions.get(key).mul(255).round_().to(torch.uint8))
+    return transitions
+
+
+def unpack_images(transitions: TensorDictBase) -> TensorDictBase:
+    """The inverse of :func:`pack_images`: float32 images in [0, 1]."""
+    for key in IMAGE_KEYS:
+        transitions.set(key, transitions.get(key).to(torch.float32).div_(255))
+    return transitions
+
+
 class Learner:
     """The DQN's torchrl pieces: Q-value actor, epsilon-greedy exploration, ``DQNLoss`` with its
-    target updater, Adam, and the replay buffer fed with n-step transitions per worker stream."""
+    target updater, Adam, and the replay buffer fed with n-step transitions per worker stream (images
+    stored as uint8 unless ``train.replay_images=float32``)."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
@@ -173,6 +187,7 @@ class Learner:
         self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
         self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
         self.grad_clip = t.grad_clip
+        self.compact = t.replay_images == "uint8"
 
     def store(self, batch: TensorDictBase) -> None:
         """Add a collector batch to the replay buffer as (n-step) transitions."""
@@ -180,12 +195,14 @@ class Learner:
         for stream in split_streams(kept):
             ready = self.multistep(stream)
             if ready is not None:
-                self.buffer.extend(ready.exclude("collector", *MULTISTEP_EXTRAS))
+                transitions = ready.exclude("collector", *MULTISTEP_EXTRAS)
+                self.buffer.extend(pack_images(transitions) if self.compact else transitions)
 
     def update(self, steps: int) -> float:
         """``steps`` optimiser steps on replayed batches, each followed by the target update; the last loss."""
         for _ in range(steps):
-            loss_td = self.loss(self.buffer.sample())
+            batch = self.buffer.sample()
+            loss_td = self.loss(unpack_images(batch) if self.compact else batch)
             self.optimizer.zero_grad()
             loss_td["loss"].backward()
             torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.grad_clip)

@@ -3,9 +3,11 @@ any work, and every app names the bad key in one line."""
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import re
 import sys
+import typing
 
 import pytest
 from hydra import compose, initialize_config_dir
@@ -14,7 +16,10 @@ from omegaconf import OmegaConf
 
 from abn_torchrl.app import check_config
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.schemas import GROUP_SCHEMAS, TrainConfig, checked
+from abn_torchrl.envs.clutter import ClutterConfig
+from abn_torchrl.envs.core import HomeNavConfig, Rewards
+from abn_torchrl.envs.factory import TRANSFORM_KEYS
+from abn_torchrl.schemas import GROUP_SCHEMAS, ClutterSchema, EnvSchema, RewardsSchema, TrainConfig, checked
 
 APPS = {  # app module -> (config name, overrides it needs to compose)
     "abn_torchrl.train_dqn": ("train_dqn", []),
@@ -60,6 +65,10 @@ def test_every_app_takes_the_presets(app, preset):
         ("segnet.augment.flip=maybe", "segnet.augment.flip"),
         ("seeds.train=first", "seeds.train"),
         ("train.lrr=0.1", "train.lrr"),  # a typo is an unknown key, not a new one
+        ("env.image_size=big", "env.image_size"),
+        ("env.clutter.max_count=many", "env.clutter.max_count"),
+        ("env.rewards.gaol=30", "env.rewards.gaol"),
+        ("env.camera_fov=90", "env.camera_fov"),
     ],
 )
 def test_a_wrong_type_or_an_unknown_key_stops_composition_naming_the_key(override, key):
@@ -77,6 +86,31 @@ def test_a_plain_config_is_checked_as_a_composed_one():
         checked(TrainConfig, train | {"frames": "many"}, "train")
     with pytest.raises(ConfigError, match=r"^train\.eps_frames: .*missing"):
         checked(TrainConfig, {k: v for k, v in train.items() if k != "eps_frames"}, "train")
+
+
+def test_the_env_schema_is_the_mutable_twin_of_the_env_dataclasses():
+    def types(cls, skip=()):
+        hints = typing.get_type_hints(cls)
+        as_list = {tuple[str, ...]: list[str], Rewards: RewardsSchema, ClutterConfig: ClutterSchema}
+        names = [f.name for f in dataclasses.fields(cls) if f.name not in skip]
+        return {name: as_list.get(hints[name], hints[name]) for name in names}
+
+    env = types(EnvSchema)
+    assert {k: v for k, v in env.items() if k not in TRANSFORM_KEYS} == types(HomeNavConfig, skip=("sensors",))
+    assert set(TRANSFORM_KEYS) <= env.keys()
+    assert types(RewardsSchema) == types(Rewards) and types(ClutterSchema) == types(ClutterConfig)
+
+
+def test_env_overrides_compose_and_bad_env_values_name_the_key():
+    cfg = composed("abn_torchrl.train_dqn", ["env.image_size=32", "env.clutter.max_count=2", "env.previous_action=4",
+                                             "env.layout=[procedural,living_room]"])  # fmt: skip
+    check_config(cfg, lambda _: None)
+    assert cfg.env.image_size == 32 and cfg.env.previous_action == 4
+    for override, message in [("env.frame_stack=0", r"^env\.frame_stack must be"),
+                              ("env.layout=[no_such_home]", r"^env\.layout: .*no_such_home"),
+                              ("env.input=thermal", r"^env\.input: unknown input type")]:  # fmt: skip
+        with pytest.raises(ConfigError, match=message):
+            check_config(composed("abn_torchrl.train_dqn", [override]), lambda _: None)
 
 
 @pytest.mark.parametrize(

@@ -14,7 +14,7 @@ from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkp
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
-from abn_torchrl.train_dqn import train, validate
+from abn_torchrl.train_dqn import Learner, train, unpack_images, validate
 
 TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
@@ -52,6 +52,7 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
         (["env.previous_action=true"], 3, 5),
         (["env.previous_action=4"], 3, 14),
         (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
+        (["env.frame_stack=4", "train.replay_images=float32"], 12, 2),
     ],
 )
 def test_blind_memory_and_async_variants_train_and_load(compose_config, tmp_path, overrides, channels, scalars):
@@ -177,6 +178,24 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
     assert values[-1] < 0.5 * values[0]
 
 
+@pytest.mark.parametrize("input_type", ["rgb", "semantic", "depth"])
+def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compose_config, input_type):
+    cfg = compose_config("train_dqn", [*TINY, f"env.input={input_type}", "train.n_steps=1"])
+    env = make_env(dict(cfg.env), seed=0)
+    rollout = env.rollout(8, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(8, dtype=torch.long)
+    learner = Learner(cfg)
+    learner.store(rollout.unsqueeze(0))
+    assert learner.buffer.storage[:]["image"].dtype == torch.uint8
+    replayed = learner.buffer.sample()
+    index = replayed["index"]
+    unpacked = unpack_images(replayed)
+    exact = input_type != "depth"  # rgb came from uint8 and semantic is one-hot; depth is rounded to 1/255
+    for key in ("image", ("next", "image")):
+        torch.testing.assert_close(unpacked[key], rollout[key][index], atol=0 if exact else 0.5 / 255, rtol=0)
+    assert learner.update(1) > 0
+
+
 @pytest.mark.parametrize(
     ("override", "key"),
     [
@@ -194,6 +213,8 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
         ("train.n_steps=0", "train.n_steps"),
         ("train.max_minutes=0", "train.max_minutes"),
         ("train.select_top_k=-1", "train.select_top_k"),
+        ("train.replay_images=float16", "train.replay_images"),
+        ("env.frame_stack=0", "env.frame_stack"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):

@@ -17,6 +17,7 @@ from abn_torchrl.scene.homes import load_homes
 from abn_torchrl.scene.layout import LayoutError
 from abn_torchrl.transforms import (
     INPUT_TYPES,
+    FrameStack,
     PreviousAction,
     SegmentationToImage,
     SegNetSegmentation,
@@ -24,7 +25,8 @@ from abn_torchrl.transforms import (
     SubgoalEncoding,
 )
 
-TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors", "previous_action")
+TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors", "previous_action",
+                  "frame_stack")  # fmt: skip
 
 
 def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig, dict[str, Any]]:
@@ -53,6 +55,9 @@ def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig
     previous = transform.get("previous_action", False)
     if not isinstance(previous, int) or previous < 0:
         raise ConfigError(f"env.previous_action must be false, true or a number of past actions, got {previous!r}")
+    stack = transform.get("frame_stack", 1)
+    if isinstance(stack, bool) or not isinstance(stack, int) or stack < 1:
+        raise ConfigError(f"env.frame_stack must be a number of frames >= 1 (1: one frame, no stack), got {stack!r}")
     for key in ("subgoal_max_distance", "max_depth"):
         if key in transform and not transform[key] > 0:
             raise ConfigError(f"env.{key} must be positive, got {transform[key]!r}")
@@ -64,12 +69,18 @@ def action_history(transform: Mapping[str, Any]) -> int:
     return int(transform.get("previous_action", False))
 
 
+def frame_stack(transform: Mapping[str, Any]) -> int:
+    """How many frames the network image stacks, from the ``env.frame_stack`` option (1: the current one)."""
+    return int(transform.get("frame_stack", 1))
+
+
 def make_env(
     cfg: Mapping[str, Any] | DictConfig, seed: int | None = None, segnet: torch.nn.Module | None = None
 ) -> TransformedEnv:
     """The env for the configured input type, with its segmentation, sub-goal and input transforms.
 
-    The result has ``"image"`` (float32, C x H x W) and ``"subgoal_features"`` for the network.
+    The result has ``"image"`` (float32, C x H x W; with ``env.frame_stack`` K > 1, the last K frames,
+    K * C channels, the single newest one also in ``"frame"``) and ``"subgoal_features"`` for the network.
     Given a ``segnet``, the env renders RGB wherever ``semantic`` would be rendered and the SegNet
     makes ``semantic`` from it (:class:`~abn_torchrl.transforms.SegNetSegmentation`), so the
     simulator's labels never reach the agent; keys, dtypes and specs stay the same.
@@ -88,5 +99,9 @@ def make_env(
         steps.append(PreviousAction(out_key=previous, history=history))
     steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), previous_action_key=previous))
     max_depth = transform.get("max_depth", 5.0)
-    steps.append(SelectInput(transform["input"], max_depth=max_depth, image_size=config.image_size))
+    frames = frame_stack(transform)
+    image_key = "frame" if frames > 1 else "image"
+    steps.append(SelectInput(transform["input"], max_depth=max_depth, out_key=image_key, image_size=config.image_size))
+    if frames > 1:
+        steps.append(FrameStack(frames, in_key=image_key, out_key="image"))
     return TransformedEnv(HomeNavEnv(seed=seed, **options), Compose(*steps))

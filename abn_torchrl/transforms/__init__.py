@@ -1,5 +1,6 @@
 """Transforms from the env's raw observations to the network's inputs, and the replay buffer's n-step returns."""
 
+from abn_torchrl.transforms.frame_stack import FrameStack
 from abn_torchrl.transforms.input_select import INPUT_TYPES, SelectInput
 from abn_torchrl.transforms.multistep import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.previous_action import PreviousAction
@@ -11,6 +12,7 @@ __all__ = [
     "CLASS_COLORS",
     "ENCODINGS",
     "INPUT_TYPES",
+    "FrameStack",
     "PreviousAction",
     "SegNetSegmentation",
     "SegmentationToImage",

@@ -1,10 +1,15 @@
 # The navigation env (abn_torchrl.envs.HomeNavEnv + transforms). Units: metres, degrees.
+defaults:
+  - schema                 # abn_torchrl.schemas: types and unknown keys at composition, ranges at start-up
+  - _self_
+
 input: semantic              # rgb | depth | semantic | blind (no camera: a constant image): the one image the network sees
 semantic_encoding: onehot    # onehot | color: how class ids become a 3-channel image
 subgoal_max_distance: 2.0    # sub-goal distance mapped to 1 by the sub-goal encoding
 max_depth: 5.0               # depth mapped to 1 in the depth input
 extra_sensors: []            # more cameras to render beside the input one (e.g. [rgb] for videos)
 previous_action: false       # true (or K): the one-hot of the last action (of the last K, newest first) joins the sub-goal vector
+frame_stack: 1               # K > 1: the network image is the last K frames (K * C channels, the Atari DQN's stack)
 layout: [procedural, living_room, living_dining, bedroom_corridor]  # scene names in conf/scene/ or YAML paths, one drawn
                              # per episode (a generator, e.g. procedural, stands for its pool of homes)
 appearance: sim              # sim (training look) | real (held-out look)

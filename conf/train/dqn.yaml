@@ -15,6 +15,7 @@ ray:                         # used by collector=ray: one Ray actor per worker
   runtime_env: null          # for a cluster, e.g. {working_dir: ., excludes: [outputs, checkpoints, .venv]}
 frames_per_batch: 64         # collected per iteration, over all workers
 buffer_size: 10000           # the paper's replay buffer of 1e4 transitions
+replay_images: uint8         # uint8 (a quarter of the memory: exact for rgb and semantic, depth in 1/255 steps) | float32
 batch_size: 64
 learning_starts: 2000        # frames collected before the first update
 updates_per_batch: 2         # optimiser steps per collected batch
