@@ -20,6 +20,7 @@ from abn_torchrl.envs.core import ACTION_NAMES  # noqa: E402
 from abn_torchrl.scene.layout import Layout  # noqa: E402
 from abn_torchrl.scene.renderer import SEMANTIC_PALETTE  # noqa: E402
 from abn_torchrl.scene.topdown import draw_layout  # noqa: E402
+from abn_torchrl.transforms import newest_frame  # noqa: E402
 
 CMAP = "inferno"
 
@@ -27,7 +28,7 @@ CMAP = "inferno"
 def input_to_rgb(image: np.ndarray, input_type: str) -> np.ndarray:
     """The network image (C, H, W) in [0, 1] as RGB float (H, W, 3): one-hot (or averaged one-hot)
     semantics mixed from the class palette, depth as grey, rgb as is; of a frame stack, the newest frame."""
-    image = image[-(1 if input_type in ("depth", "blind") else 3) :]
+    image = newest_frame(image, input_type)
     if input_type == "semantic":
         return np.einsum("chw,cd->hwd", image, SEMANTIC_PALETTE / 255.0).clip(0, 1)
     if input_type == "depth":

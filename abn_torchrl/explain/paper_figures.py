@@ -18,7 +18,7 @@ from tensordict import TensorDict
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.figures import thirds_mass
 from abn_torchrl.modules import ExplainedQNetwork
-from abn_torchrl.transforms import SubgoalEncoding
+from abn_torchrl.transforms import SubgoalEncoding, newest_frame
 from abn_torchrl.transforms.segmentation import class_image
 
 SIDES = ("left", "middle", "right")
@@ -38,9 +38,10 @@ def nearest_obstacle_masks(images: np.ndarray, env_cfg: dict) -> np.ndarray | No
     """The nearest obstacle pixels of each image (N, H, W) bool, or None when the input cannot say (rgb, blind).
 
     Semantic: the wall and furniture pixels of the lowest image row that has any. Depth: pixels within
-    0.1 m of the image's nearest depth.
+    0.1 m of the image's nearest depth. Of a frame stack, the newest frame's.
     """
     input_type = env_cfg.get("input", "semantic")
+    images = newest_frame(images, input_type)
     if input_type == "depth":
         depth = images[:, 0] * env_cfg.get("max_depth", 5.0)
         return depth <= depth.reshape(len(depth), -1).min(1)[:, None, None] + 0.1

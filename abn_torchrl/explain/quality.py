@@ -70,11 +70,13 @@ class ExplainJob(StageJob):
 
 
 def curve_substrates(images: torch.Tensor, env_cfg: dict | None) -> dict[str, tuple[str, torch.Tensor]]:
-    """The causal curves for these images (``deletion_floor`` only for semantic input): name -> (direction,
-    substrate images)."""
+    """The causal curves for these images (``deletion_floor`` only for semantic input; of a frame stack, floor
+    in every frame): name -> (direction, substrate images)."""
     semantic = env_cfg is not None and env_cfg.get("input") == "semantic"
     shape = (len(images), *images.shape[-2:])
     floor = class_image("floor", shape, env_cfg.get("semantic_encoding", "onehot")) if semantic else None
+    if floor is not None:
+        floor = floor.repeat(1, images.shape[-3] // floor.shape[-3], 1, 1)
     substrates = {
         "zeros": torch.zeros_like(images),
         "blur": gaussian_blur(images, INSERTION_BLUR_SIGMA),

@@ -1,7 +1,7 @@
 """Transforms from the env's raw observations to the network's inputs, and the replay buffer's n-step returns."""
 
-from abn_torchrl.transforms.frame_stack import FrameStack
-from abn_torchrl.transforms.input_select import INPUT_TYPES, SelectInput
+from abn_torchrl.transforms.frame_stack import FrameStack, newest_frame
+from abn_torchrl.transforms.input_select import INPUT_CHANNELS, INPUT_TYPES, SelectInput
 from abn_torchrl.transforms.multistep import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.previous_action import PreviousAction
 from abn_torchrl.transforms.segmentation import CLASS_COLORS, ENCODINGS, SegmentationToImage
@@ -11,6 +11,7 @@ from abn_torchrl.transforms.subgoal import SubgoalEncoding
 __all__ = [
     "CLASS_COLORS",
     "ENCODINGS",
+    "INPUT_CHANNELS",
     "INPUT_TYPES",
     "FrameStack",
     "PreviousAction",
@@ -19,5 +20,6 @@ __all__ = [
     "SelectInput",
     "SubgoalEncoding",
     "WorkerMultiStep",
+    "newest_frame",
     "split_streams",
 ]

@@ -7,6 +7,13 @@ from tensordict import TensorDictBase
 from torchrl.data import Bounded, Composite
 from torchrl.envs.transforms import Transform
 
+from abn_torchrl.transforms.input_select import INPUT_CHANNELS
+
+
+def newest_frame(images, input_type: str):
+    """The newest frame (..., C, H, W) of network images (..., K * C, H, W), a tensor or an array (K = 1: itself)."""
+    return images[..., -INPUT_CHANNELS[input_type] :, :, :]
+
 
 class FrameStack(Transform):
     """Write ``out_key``: the last ``frames`` images ``in_key`` (C, H, W) concatenated along channels,

@@ -8,6 +8,7 @@ from torchrl.data import Bounded, Composite
 from torchrl.envs.transforms import Transform
 
 INPUT_TYPES = ("rgb", "depth", "semantic", "blind")
+INPUT_CHANNELS = {"rgb": 3, "depth": 1, "semantic": 3, "blind": 1}  # of one frame of the network image
 BLIND_KEY = "subgoal"  # what a blind input reads: only its batch shape, the image is constant
 
 
@@ -48,7 +49,7 @@ class SelectInput(Transform):
 
     @property
     def channels(self) -> int:
-        return 1 if self.input_type in ("depth", "blind") else 3
+        return INPUT_CHANNELS[self.input_type]
 
     def _apply_transform(self, image: torch.Tensor) -> torch.Tensor:
         if self.input_type == "blind":

@@ -29,6 +29,14 @@ def test_the_nearest_semantic_obstacle_is_its_lowest_row(encoding):
     assert masks[0].sum() == 3 and masks[0, 5, 6:].all() and side_of(masks).tolist() == [2]
 
 
+def test_of_a_frame_stack_the_newest_frame_holds_the_nearest_obstacle():
+    older = class_image("wall", (1, 8, 9), "onehot").numpy()  # all wall: its lowest row would be row 7
+    newest = class_image("floor", (1, 8, 9), "onehot").numpy()
+    newest[0, :, 5, 6:9] = class_image("furniture", (1, 1), "onehot").numpy()[0]
+    masks = nearest_obstacle_masks(np.concatenate([older, older, newest], 1), {"input": "semantic"})
+    assert masks[0].sum() == 3 and masks[0, 5, 6:].all()
+
+
 def test_the_nearest_depth_pixels_and_no_answer_for_rgb():
     depth = np.full((1, 1, 4, 6), 0.8, np.float32)
     depth[0, 0, 2, 0] = 0.1  # 0.5 m at 5 m max depth, on the left

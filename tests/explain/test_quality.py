@@ -12,8 +12,9 @@ import torch
 from abn_torchrl.app import check_config
 from abn_torchrl.config import ConfigError
 from abn_torchrl.explain.__main__ import validate
-from abn_torchrl.explain.quality import SCORES, ExplainJob, explain, faithfulness_of_run
+from abn_torchrl.explain.quality import CURVES, SCORES, ExplainJob, curve_substrates, explain, faithfulness_of_run
 from abn_torchrl.explain.saliency import METHODS
+from abn_torchrl.transforms.segmentation import class_image
 
 SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_states_per_episode=10",
          "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
@@ -21,6 +22,16 @@ SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_state
          "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=2",
          "explain.sanity.milestones=[1]", "explain.ground_truth.states=12", "explain.ground_truth.max_episodes=6",
          "explain.ground_truth.max_per_episode=4"]  # fmt: skip
+
+
+@pytest.mark.parametrize("frames", [1, 4])
+def test_the_substrates_have_the_images_shape_and_floor_fills_every_frame(frames):
+    images = torch.rand(5, 3 * frames, 8, 8)
+    substrates = curve_substrates(images, {"input": "semantic", "semantic_encoding": "onehot"})
+    assert {name: source.shape for name, (_, source) in substrates.items()} == dict.fromkeys(CURVES, images.shape)
+    floor = substrates["deletion_floor"][1]
+    torch.testing.assert_close(floor, class_image("floor", (5, 8, 8), "onehot").repeat(1, frames, 1, 1))
+    assert "deletion_floor" not in curve_substrates(images[:, :3], {"input": "rgb"})
 
 
 def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
