@@ -81,6 +81,17 @@ def load_segnet(path: str | Path) -> tuple[SegNet, int]:
     return net.eval(), state["image_size"]
 
 
+SEGNET_CAMERA_KEYS = ("camera_fov_deg", "camera_pitch_deg", "camera_height")  # beside the image size
+
+
+def load_segnet_camera(path: str | Path) -> tuple[int, dict[str, float]]:
+    """The image side of the SegNet checkpoint at ``path`` and the camera its views came from
+    (:data:`SEGNET_CAMERA_KEYS`; empty for a checkpoint without its config)."""
+    state = load_checkpoint(path, "segnet")
+    env = (state.get("config") or {}).get("env", {})
+    return state["image_size"], {key: env[key] for key in SEGNET_CAMERA_KEYS if key in env}
+
+
 def view_seeds(s: DictConfig | dict) -> dict[str, range]:
     """The episode seeds the SegNet's training and held-out views come from, given its ``segnet`` config:
     each episode gives at least one image, so they stay in ``[seed, seed + images)``."""
@@ -105,9 +116,9 @@ def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]
                         planned_segnet: tuple[int, dict[str, range]] | None = None) -> dict[str, range]:  # fmt: skip
     """The real-proxy checks of every app that runs agents there (evaluate, real_demo, pipeline):
     a held-out appearance, an env config each agent (``{name: its env config}``) runs under, and for the
-    semantic agents a SegNet trained on images of their size: the loadable ``real_proxy.segnet``, or
-    ``planned_segnet`` (image size, view seeds) for one the caller has yet to train. Returns the episode
-    seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
+    semantic agents a SegNet trained on images of their size and camera: the loadable ``real_proxy.segnet``,
+    or ``planned_segnet`` (image size, view seeds) for one the caller has yet to train (with their env).
+    Returns the episode seeds of the SegNet's views (``{what: seeds}``), which the agents' trials must avoid."""
     require_held_out_look(real_proxy.env.appearance)
     for env in agents.values():
         split_env_config(OmegaConf.merge(env, real_proxy.env))
@@ -115,12 +126,17 @@ def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]
     if not semantic:
         return {}
     if planned_segnet is None:
-        _, size = checked_load("real_proxy.segnet", load_segnet, real_proxy.segnet)
+        size, camera = checked_load("real_proxy.segnet", load_segnet_camera, real_proxy.segnet)
         views = checked_load("real_proxy.segnet", load_segnet_view_seeds, real_proxy.segnet)
         what, trained = "real_proxy.segnet", "was trained"
     else:
-        (size, views), what, trained = planned_segnet, "the run's SegNet", "will train"
+        (size, views), camera, what, trained = planned_segnet, {}, "the run's SegNet", "will train"
     for name, env in semantic.items():
         if env.image_size != size:
             raise ConfigError(f"{what} {trained} on {size} px images; {name} reads {env.image_size} px")
+        for key, value in camera.items():
+            if env.get(key) != value:
+                raise ConfigError(f"{what} was trained on views with env.{key}={value}; {name} sees with "
+                                  f"env.{key}={env.get(key)} (train a SegNet with that camera: python -m "
+                                  f"abn_torchrl.train_segnet env.{key}={env.get(key)})")  # fmt: skip
     return {f"the views of {what} ({key})": seeds for key, seeds in views.items()}

@@ -14,6 +14,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from abn_torchrl.app import check_config
+from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.evaluate import (
     agent_name,
@@ -142,6 +143,17 @@ def test_trials_on_the_segnet_views_are_refused(tiny_dqn_run, tiny_segnet):
     check_config(
         configured(checkpoint, f"real_proxy.segnet={tiny_segnet}", "seed=3999990", "trials=10"), validate
     )  # just below
+
+
+def test_a_segnet_trained_with_another_camera_is_refused(tiny_dqn_run, tiny_segnet, tmp_path):
+    state = load_checkpoint(tiny_segnet, "segnet")
+    state["config"]["env"]["camera_fov_deg"] = 120.0  # the agent's camera is the default 60 degrees
+    wide = tmp_path / "segnet_fov120.pt"
+    save_checkpoint(wide, state)
+    checkpoint = f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}"
+    message = f"real_proxy.segnet was trained on views with env.camera_fov_deg=120.0; {tiny_dqn_run / 'checkpoints'}"
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        check_config(configured(checkpoint, f"real_proxy.segnet={wide}"), validate)
 
 
 def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env():
