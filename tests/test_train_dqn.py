@@ -130,9 +130,18 @@ def test_an_exported_agent_cannot_be_resumed_but_loads(compose_config, tmp_path)
 
     run = tmp_path / "run"
     train(compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"]), run)
-    evaluation = {"trials": 1, "successes": 0, "mean_final_distance_m": 1.0, "collisions": 0, "spl": 0.0}
+    evaluation = [{"column": column, "layouts": ["living_room"], "trials": 2, "successes": 1, "collisions": 1,
+                   "clutter_collisions": 1, "mean_final_distance_m": 1.0, "spl": 0.25,
+                   "camera_reliance": {"share": 0.5, "changed": 3, "states": 6}}
+                  for column in ("seen", "unseen")]  # fmt: skip
     agent, card = export_agent(run, tmp_path / "agent.pt", evaluation, "python -m abn_torchrl.train_dqn ...")
-    assert "optimizer" not in torch.load(agent, weights_only=True) and "frames: 64" in card.read_text()
+    assert "optimizer" not in torch.load(agent, weights_only=True)
+    text = card.read_text()
+    assert "frames: 64" in text and "`semantic` (16 px, 60 deg camera), trained on layouts living_room" in text
+    assert (
+        "- unseen homes (living_room), 2 held-out trials: 1/2 successes, mean final distance 1.00 m, 1 "
+        "collisions (1 with clutter), SPL 0.25, camera reliance 0.50 (3 of 6 states)"
+    ) in text
     load_dqn(agent)
     again = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1", f"resume={agent}"])
     with pytest.raises(CheckpointError, match="cannot be resumed"):
