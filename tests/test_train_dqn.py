@@ -189,6 +189,7 @@ def test_loss_decreases_on_a_fixed_batch(compose_config):
 
 @pytest.mark.parametrize("input_type", ["rgb", "semantic", "depth"])
 def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compose_config, input_type):
+    torch.manual_seed(0)  # the random actions of the rollout
     cfg = compose_config("train_dqn", [*TINY, f"env.input={input_type}", "train.n_steps=1"])
     env = make_env(dict(cfg.env), seed=0)
     rollout = env.rollout(8, break_when_any_done=False)
@@ -201,7 +202,8 @@ def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compos
     unpacked = unpack_images(replayed)
     exact = input_type != "depth"  # rgb came from uint8 and semantic is one-hot; depth is rounded to 1/255
     for key in ("image", ("next", "image")):
-        torch.testing.assert_close(unpacked[key], rollout[key][index], atol=0 if exact else 0.5 / 255, rtol=0)
+        atol = 0 if exact else 0.5 / 255 + 1e-6  # half a step, plus float32 rounding at a step's middle
+        torch.testing.assert_close(unpacked[key], rollout[key][index], atol=atol, rtol=0)
     assert learner.update(1) > 0
 
 
