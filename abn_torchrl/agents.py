@@ -15,7 +15,7 @@ from abn_torchrl.config import ConfigError
 from abn_torchrl.envs.factory import action_history, frame_stack, split_env_config
 from abn_torchrl.envs.real_proxy import require_held_out_look
 from abn_torchrl.modules import AttentionBranch, NavQNetwork, SegNet, make_q_actor
-from abn_torchrl.transforms import SelectInput
+from abn_torchrl.transforms import INPUT_CHANNELS
 
 
 def checked_load(key: str, load, *args):
@@ -30,7 +30,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
     """The Q-network for ``cfg.env.input`` and ``cfg.model``."""
     env_config, transform = split_env_config(cfg.env)
     return NavQNetwork(
-        in_channels=SelectInput(transform["input"]).channels * frame_stack(transform),
+        in_channels=INPUT_CHANNELS[transform["input"]] * frame_stack(transform),
         channels=tuple(cfg.model.channels),
         subgoal_channels=cfg.model.subgoal_channels,
         hidden=cfg.model.hidden,
@@ -84,14 +84,6 @@ def load_segnet(path: str | Path) -> tuple[SegNet, int]:
 SEGNET_CAMERA_KEYS = ("camera_fov_deg", "camera_pitch_deg", "camera_height")  # beside the image size
 
 
-def load_segnet_camera(path: str | Path) -> tuple[int, dict[str, float]]:
-    """The image side of the SegNet checkpoint at ``path`` and the camera its views came from
-    (:data:`SEGNET_CAMERA_KEYS`; empty for a checkpoint without its config)."""
-    state = load_checkpoint(path, "segnet")
-    env = (state.get("config") or {}).get("env", {})
-    return state["image_size"], {key: env[key] for key in SEGNET_CAMERA_KEYS if key in env}
-
-
 def view_seeds(s: DictConfig | dict) -> dict[str, range]:
     """The episode seeds the SegNet's training and held-out views come from, given its ``segnet`` config:
     each episode gives at least one image, so they stay in ``[seed, seed + images)``."""
@@ -99,10 +91,14 @@ def view_seeds(s: DictConfig | dict) -> dict[str, range]:
             "segnet.val_seed": range(s["val_seed"], s["val_seed"] + s["val_images"])}  # fmt: skip
 
 
-def load_segnet_view_seeds(path: str | Path) -> dict[str, range]:
-    """:func:`view_seeds` of the SegNet checkpoint at ``path`` (empty for a checkpoint without its config)."""
-    config = load_checkpoint(path, "segnet").get("config") or {}
-    return view_seeds(config["segnet"]) if "segnet" in config else {}
+def load_segnet_views(path: str | Path) -> tuple[int, dict[str, float], dict[str, range]]:
+    """What the SegNet checkpoint at ``path`` was trained on: the image side, the camera
+    (:data:`SEGNET_CAMERA_KEYS`) and the :func:`view_seeds` (both empty for a checkpoint without its config)."""
+    state = load_checkpoint(path, "segnet")
+    config = state.get("config") or {}
+    env = config.get("env", {})
+    camera = {key: env[key] for key in SEGNET_CAMERA_KEYS if key in env}
+    return state["image_size"], camera, view_seeds(config["segnet"]) if "segnet" in config else {}
 
 
 def training_seeds(train_cfg: DictConfig, path: str | Path) -> dict[str, range]:
@@ -126,8 +122,7 @@ def validate_real_proxy(real_proxy: DictConfig, agents: Mapping[str, DictConfig]
     if not semantic:
         return {}
     if planned_segnet is None:
-        size, camera = checked_load("real_proxy.segnet", load_segnet_camera, real_proxy.segnet)
-        views = checked_load("real_proxy.segnet", load_segnet_view_seeds, real_proxy.segnet)
+        size, camera, views = checked_load("real_proxy.segnet", load_segnet_views, real_proxy.segnet)
         what, trained = "real_proxy.segnet", "was trained"
     else:
         (size, views), camera, what, trained = planned_segnet, {}, "the run's SegNet", "will train"

@@ -14,15 +14,17 @@ from pathlib import Path
 
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
+from abn_torchrl.envs.factory import action_history, frame_stack
 
 KEPT = ("kind", "loss", "config", "frames", "updates", "wall_time_s")
 
 
 def describe_inputs(env: dict) -> str:
     """What the network reads, for the card: input, image size, camera, memory and layouts."""
-    memory = [f"last {int(env['previous_action'])} actions"] if env.get("previous_action") else []
-    memory += [f"{env['frame_stack']}-frame stack"] if env.get("frame_stack", 1) > 1 else []
-    return (f"`{env['input']}` ({env['image_size']} px, {env.get('camera_fov_deg', 60.0):g} deg camera"
+    actions, frames = action_history(env), frame_stack(env)
+    memory = [f"last {actions} action{'s' if actions > 1 else ''}"] if actions else []
+    memory += [f"{frames}-frame stack"] if frames > 1 else []
+    return (f"`{env['input']}` ({env['image_size']} px, {env['camera_fov_deg']:g} deg camera"
             f"{''.join(', ' + m for m in memory)}), trained on layouts {', '.join(env['layout'])}")  # fmt: skip
 
 

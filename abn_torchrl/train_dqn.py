@@ -47,8 +47,8 @@ from abn_torchrl.transforms import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
-IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 with train.replay_images=uint8
 STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
+IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 with train.replay_images=uint8
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
 CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon", "eval_success_rate", "eval_spl"]
@@ -278,15 +278,15 @@ class PeriodicEvaluation:
                           "wall_time_s": state.wall_time_s}  # fmt: skip
             save_run(self.best_path, learner, state, self.cfg)
         if self.cfg.train.select_top_k:
-            self.keep_candidate(learner, state, metrics, saved_as_best=state.best["frames"] == state.frames)
+            self.keep_candidate(learner, state, metrics)
 
-    def keep_candidate(self, learner: Learner, state: TrainState, metrics: dict, saved_as_best: bool) -> None:
+    def keep_candidate(self, learner: Learner, state: TrainState, metrics: dict) -> None:
         """Keep this evaluation's checkpoint if it ranks in the top ``select_top_k`` so far (success, then SPL)."""
         entry = {"frames": state.frames, "success_rate": metrics["success_rate"], "spl": metrics["spl"],
                  "path": str(self.candidates_dir / f"frames_{state.frames:09d}.pt")}  # fmt: skip
         ranked = sorted([*state.candidates, entry], key=lambda c: (c["success_rate"], c["spl"]), reverse=True)
         state.candidates = ranked[: self.cfg.train.select_top_k]
-        if entry in state.candidates and saved_as_best:
+        if entry in state.candidates and state.best["frames"] == state.frames:  # just saved as best.pt
             copy_atomic(self.best_path, Path(entry["path"]))
         elif entry in state.candidates:
             save_run(Path(entry["path"]), learner, state, self.cfg)
