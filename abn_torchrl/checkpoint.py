@@ -20,11 +20,16 @@ def save_checkpoint(path: str | Path, payload: dict[str, Any]) -> Path:
     return write_atomic(path, lambda f: torch.save(payload, f))
 
 
-def load_checkpoint(path: str | Path, kind: str) -> dict[str, Any]:
-    """Load a checkpoint written by :func:`save_checkpoint` whose ``"kind"`` is ``kind``."""
+def checkpoint_path(path: str | Path, kind: str) -> Path:
+    """The file a checkpoint argument names: ``path`` itself, or a run folder's ``checkpoints/<kind>.pt``."""
     path = Path(path)
-    if path.is_dir():
-        path = path / "checkpoints" / f"{kind}.pt"
+    return path / "checkpoints" / f"{kind}.pt" if path.is_dir() else path
+
+
+def load_checkpoint(path: str | Path, kind: str) -> dict[str, Any]:
+    """Load a checkpoint written by :func:`save_checkpoint` whose ``"kind"`` is ``kind`` (``path`` as in
+    :func:`checkpoint_path`)."""
+    path = checkpoint_path(path, kind)
     if not path.is_file():
         raise CheckpointError(f"checkpoint {path} does not exist")
     if path.name.startswith(".") and path.name.endswith(TEMP_SUFFIX):

@@ -1,8 +1,8 @@
-"""``python -m abn_torchrl.export RUN --name dqn_semantic --evaluation navigation.json --command "..."``
+"""``python -m abn_torchrl.export RUN --name dqn_semantic --evaluation navigation.json [...] --command "..."``
 
 Turns a training run's checkpoint into a small committed agent under ``checkpoints/``: the networks
 and config without the optimiser state, plus a model card (command, commit, frames, wall time,
-evaluation result).
+evaluation result per column) and, with ``--branch DISTILL_RUN``, its attention branch.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import subprocess
 from pathlib import Path
 
 from abn_torchrl.atomic import write_text_atomic
-from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
+from abn_torchrl.checkpoint import CheckpointError, checkpoint_path, load_checkpoint, save_checkpoint
 from abn_torchrl.envs.factory import action_history, frame_stack
 
 KEPT = ("kind", "loss", "config", "frames", "updates", "wall_time_s")
@@ -22,7 +22,7 @@ KEPT = ("kind", "loss", "config", "frames", "updates", "wall_time_s")
 def describe_inputs(env: dict) -> str:
     """What the network reads, for the card: input, image size, camera, memory and layouts."""
     actions, frames = action_history(env), frame_stack(env)
-    memory = [f"last {actions} action{'s' if actions > 1 else ''}"] if actions else []
+    memory = ["last action"] if actions == 1 else [f"last {actions} actions"] if actions else []
     memory += [f"{frames}-frame stack"] if frames > 1 else []
     return (f"`{env['input']}` ({env['image_size']} px, {env['camera_fov_deg']:g} deg camera"
             f"{''.join(', ' + m for m in memory)}), trained on layouts {', '.join(env['layout'])}")  # fmt: skip
@@ -43,11 +43,42 @@ def evaluation_lines(evaluation: list[dict]) -> list[str]:
     return lines
 
 
-def export_agent(run: Path, destination: Path, evaluation: list[dict], command: str) -> tuple[Path, Path]:
+def agent_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
+    """The rows of one ``navigation.json`` (one result or a list) that evaluated the checkpoint of ``run``
+    (a file or a run folder), not another agent's or a baseline's."""
+    rows = [navigation] if isinstance(navigation, dict) else navigation
+    return [row for row in rows if row.get("checkpoint") and same_agent(row["checkpoint"], run)]
+
+
+def same_agent(a: str | Path, b: str | Path) -> bool:
+    """Whether two checkpoint arguments (files or run folders) name the same DQN checkpoint file."""
+    return checkpoint_path(a, "dqn").resolve() == checkpoint_path(b, "dqn").resolve()
+
+
+def distilled_branch(distill_run: Path, run: Path) -> tuple[dict, dict]:
+    """The attention-branch checkpoint of a distill run on the checkpoint of ``run``, and its validation."""
+    state = load_checkpoint(distill_run, "attention_branch")
+    if not same_agent(state["dqn_checkpoint"], run):
+        raise CheckpointError(f"the branch of {distill_run} was distilled on {state['dqn_checkpoint']}, not on {run}")
+    return state, json.loads((Path(distill_run) / "distill.json").read_text())["validation"]
+
+
+def export_agent(run: Path, destination: Path, evaluation: list[dict], command: str,
+                 branch: Path | None = None) -> tuple[Path, ...]:  # fmt: skip
     """Write the agent (networks and config of the run's checkpoint) and its model card; ``evaluation`` is
-    evaluate's ``navigation.json`` rows of this agent."""
+    evaluate's ``navigation.json`` rows of this agent. With ``branch`` (a distill run on it), its attention
+    branch goes beside it as ``attention_<name without dqn_>.pt``, pointing at the exported agent. Every
+    input is checked before the first file is written."""
     state = load_checkpoint(run, "dqn")
+    branch_state, validation = distilled_branch(branch, run) if branch is not None else (None, None)
     save_checkpoint(destination, {key: state[key] for key in KEPT})
+    written, branch_lines = (destination,), []
+    if branch_state is not None:
+        branch_path = destination.with_name(f"attention_{destination.stem.removeprefix('dqn_')}.pt")
+        save_checkpoint(branch_path, {**branch_state, "dqn_checkpoint": str(destination)})
+        written += (branch_path,)
+        branch_lines = [f"- attention branch: `{branch_path}`, validation agreement with this DQN "
+                        f"{validation['agreement']:.3f} on {validation['states']} held-out states"]  # fmt: skip
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     env, train = state["config"]["env"], state["config"]["train"]
     card = destination.with_suffix(".md")
@@ -57,33 +88,39 @@ def export_agent(run: Path, destination: Path, evaluation: list[dict], command: 
             f"# {destination.stem}\n",
             f"DQN for input {describe_inputs(env)}.\n",
             f"- command: `{command}`",
-            f"- code: commit `{commit}`",
+            f"- exported at commit `{commit}`",
             f"- frames: {state['frames']} ({state['updates']} optimiser steps, "
             f"{train['num_workers']} collector workers)",
             f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine",
             *evaluation_lines(evaluation),
+            *branch_lines,
             f'- load: `abn_torchrl.agents.load_dqn("{destination}")`\n',
         ]),
     )  # fmt: skip
-    return destination, card
+    return (*written, card)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run", type=Path, help="a train_dqn run folder or its checkpoint")
     parser.add_argument("--name", required=True, help="file stem under checkpoints/, e.g. dqn_semantic")
-    parser.add_argument("--evaluation", type=Path, required=True,
-                        help="navigation.json of python -m abn_torchrl.evaluate checkpoint=RUN")  # fmt: skip
+    parser.add_argument("--evaluation", type=Path, nargs="+", required=True,
+                        help="navigation.json files of python -m abn_torchrl.evaluate with RUN among its "
+                             "checkpoints (e.g. one with the seen and unseen columns, one with the real one); "
+                             "RUN's rows are kept")  # fmt: skip
     parser.add_argument("--command", required=True, help="the training command, for the model card")
+    parser.add_argument("--branch", type=Path, default=None, help="a distill run on RUN: its branch is exported too")
     parser.add_argument("--out-dir", type=Path, default=Path("checkpoints"))
     args = parser.parse_args(argv)
-    rows = json.loads(args.evaluation.read_text())
-    evaluation = [row for row in rows if row.get("checkpoint")]  # the agent's rows, not the baselines'
-    if len({row["checkpoint"] for row in evaluation}) != 1:
-        parser.error(f"--evaluation {args.evaluation} must hold the rows of one checkpoint (python -m "
-                     "abn_torchrl.evaluate checkpoint=RUN baselines=[]), got "
-                     f"{sorted({row['checkpoint'] for row in evaluation})}")  # fmt: skip
-    for path in export_agent(args.run, args.out_dir / f"{args.name}.pt", evaluation, args.command):
+    rows = [row for path in args.evaluation for row in agent_rows(json.loads(path.read_text()), args.run)]
+    if not rows:
+        parser.error(f"--evaluation {' '.join(map(str, args.evaluation))} holds no row of {args.run} (python -m "
+                     "abn_torchrl.evaluate checkpoint=RUN)")  # fmt: skip
+    try:
+        written = export_agent(args.run, args.out_dir / f"{args.name}.pt", rows, args.command, args.branch)
+    except CheckpointError as err:
+        parser.error(str(err))
+    for path in written:
         print(f"wrote {path}")
     return 0
 

@@ -22,7 +22,8 @@ def test_presets_are_valid(compose_config, preset):
     ("real_proxy.env.appearance=sim", "real_proxy.env.appearance"),
 ])  # fmt: skip
 def test_a_bad_value_of_any_stage_fails_before_the_first(compose_config, override, key):
-    overrides = [override, "evaluate.seed=4000100"] if override.startswith("real_proxy.segnet") else [override]
+    segnet_case = [override, "evaluate.seed=4000100", "env.camera_fov_deg=120"]  # the committed SegNet's camera
+    overrides = segnet_case if override.startswith("real_proxy.segnet") else [override]
     with pytest.raises(ConfigError, match=key):
         check_config(compose_config("pipeline", overrides), validate)
 

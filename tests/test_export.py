@@ -1,0 +1,65 @@
+"""The export command line: an agent, its attention branch and a model card from its rows of several
+``navigation.json`` files."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from abn_torchrl.agents import load_branch, load_dqn_network
+from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
+from abn_torchrl.export import main
+
+
+def row(checkpoint: str | None, column: str, successes: int) -> dict:
+    return {"checkpoint": checkpoint, "column": column, "layouts": ["living_room"], "trials": 10,
+            "successes": successes, "collisions": 2, "mean_final_distance_m": 0.5, "spl": 0.4}  # fmt: skip
+
+
+def export(run, tmp_path, *evaluation, branch=None) -> list[str]:
+    extra = ["--branch", str(branch)] if branch else []
+    return [str(run), "--name", "dqn_semantic", "--evaluation", *map(str, evaluation), "--command", "train ...",
+            "--out-dir", str(tmp_path / "out"), *extra]  # fmt: skip
+
+
+def test_the_card_keeps_the_agent_rows_of_every_file_and_the_branch_follows_the_agent(tiny_distill_run, tmp_path):
+    distill_run, _ = tiny_distill_run
+    agent = load_checkpoint(distill_run, "attention_branch")["dqn_checkpoint"]
+    sim, real = tmp_path / "sim.json", tmp_path / "real.json"
+    sim.write_text(json.dumps([row(agent, "seen", 7), row("other.pt", "seen", 9), row(None, "seen", 0),
+                               row(agent, "unseen", 5)]))  # fmt: skip
+    real.write_text(json.dumps(row(agent, "real", 3)))  # evaluate writes a lone result as one object
+    main(export(agent, tmp_path, sim, real, branch=distill_run))
+    card = (tmp_path / "out" / "dqn_semantic.md").read_text()
+    assert [line.split(",")[0] for line in card.splitlines() if "held-out trials" in line] == [
+        "- seen homes (living_room)",
+        "- unseen homes (living_room)",
+        "- real homes (living_room)",
+    ]
+    assert "7/10 successes" in card and "3/10 successes" in card and "9/10" not in card and "0/10" not in card
+    agreement = json.loads((distill_run / "distill.json").read_text())["validation"]["agreement"]
+    assert f"validation agreement with this DQN {agreement:.3f}" in card
+    branch_file = tmp_path / "out" / "attention_semantic.pt"
+    exported_dqn = tmp_path / "out" / "dqn_semantic.pt"
+    assert load_checkpoint(branch_file, "attention_branch")["dqn_checkpoint"] == str(exported_dqn)
+    load_branch(branch_file, load_dqn_network(exported_dqn)[0])
+
+
+def test_no_row_of_the_agent_or_a_branch_of_another_dqn_is_refused(tiny_distill_run, tmp_path, capsys):
+    distill_run, _ = tiny_distill_run
+    agent = load_checkpoint(distill_run, "attention_branch")["dqn_checkpoint"]
+    others = tmp_path / "others.json"
+    others.write_text(json.dumps([row("a.pt", "seen", 1), row(None, "seen", 2)]))
+    with pytest.raises(SystemExit):
+        main(export(agent, tmp_path, others))
+    assert "holds no row of" in capsys.readouterr().err
+
+    copy = tmp_path / "copy.pt"  # the same networks under another name: not the DQN the branch was distilled on
+    save_checkpoint(copy, load_checkpoint(agent, "dqn"))
+    mine = tmp_path / "mine.json"
+    mine.write_text(json.dumps(row(str(copy), "seen", 1)))
+    with pytest.raises(SystemExit):
+        main(export(copy, tmp_path, mine, branch=distill_run))
+    assert "was distilled on" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()  # checked before the first file is written
