@@ -1,8 +1,8 @@
 """Build the collector that ``train.collector`` names, and turn a dead worker into one clear error.
 
 - ``multisync``: torchrl's ``Collector`` in this process (one worker) or ``MultiSyncCollector`` with one
-  process, hence one SAPIEN scene, per worker; the workers wait while the learner updates.
-- ``multiasync``: torchrl's ``MultiAsyncCollector``, one process per worker (also for one): each
+  spawned process, hence one SAPIEN scene, per worker; the workers wait while the learner updates.
+- ``multiasync``: torchrl's ``MultiAsyncCollector``, one spawned process per worker (also for one): each
   worker's batches are handed over as they are ready and the workers go on collecting while the
   learner updates, with the weights of the last sync (at most one batch behind).
 - ``ray``: torchrl's ``RayCollector`` with one remote ``Collector`` per worker, each a Ray actor that
@@ -13,7 +13,6 @@
 
 from __future__ import annotations
 
-import multiprocessing
 import os
 from collections.abc import Callable, Iterator, Mapping
 from typing import Any
@@ -24,7 +23,6 @@ from torchrl.collectors.distributed import RayCollector
 from torchrl.weight_update import SharedMemWeightSyncScheme
 
 COLLECTORS = ("multisync", "multiasync", "ray")
-WORKER_PRELOAD = ("torch", "torchrl.collectors", "abn_torchrl.envs", "abn_torchrl.modules")
 
 
 class CollectorError(RuntimeError):
@@ -41,16 +39,6 @@ def ray_init_config(ray_cfg: Mapping[str, Any]) -> dict[str, Any]:
     if ray_cfg["address"] is None:  # a cluster has its own CPU count; ray.init refuses num_cpus there
         config["num_cpus"] = ray_cfg["num_cpus"]
     return config
-
-
-def start_workers_preloaded() -> None:
-    """Start worker processes from a forkserver that imported ``WORKER_PRELOAD`` once, unless the process
-    already chose a start method. A worker then starts without importing torch, torchrl and SAPIEN
-    again (about 6 CPU-seconds on a 2-CPU machine), and otherwise behaves as a spawned one: the env
-    factory and policy reach it pickled, and it inherits no state of this process."""
-    if multiprocessing.get_start_method(allow_none=True) is None:
-        multiprocessing.set_start_method("forkserver")
-        multiprocessing.set_forkserver_preload(list(WORKER_PRELOAD))
 
 
 def make_collector(
@@ -75,7 +63,6 @@ def make_collector(
             total_frames=total_frames,
             auto_register_policy_transforms=False,
         )
-    start_workers_preloaded()
     collector_class = MultiAsyncCollector if kind == "multiasync" else MultiSyncCollector
     return collector_class(
         [env_fn] * len(worker_kwargs),
