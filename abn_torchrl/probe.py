@@ -28,7 +28,9 @@ def probe() -> str | None:
     try:
         import sapien
 
-        sapien.render.set_camera_shader_dir("minimal")
+        from abn_torchrl.scene.renderer import CAMERA_SHADERS
+
+        sapien.render.set_camera_shader_dir(str(CAMERA_SHADERS))
         scene = sapien.Scene()
         builder = scene.create_actor_builder()
         builder.add_box_visual(half_size=[0.5, 0.5, 0.5])

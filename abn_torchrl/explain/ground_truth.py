@@ -8,7 +8,9 @@ method is scored by
 - the **pointing game**: does the map's maximum fall on the item, dilated by ``dilation`` pixels?
   (ties between maximal pixels count by their share on the item, the expected hit of a random pick);
 - the **mass ratio**: the share of the map's mass on the item over the item's share of the pixels
-  (1 = no better than spreading mass evenly; maps are shifted to a minimum of 0 first).
+  (1 = no better than spreading mass evenly; maps are shifted to a minimum of 0 first);
+- the **class mass**: the share of the map's mass on each semantic class (floor, wall, furniture),
+  beside each class's share of the pixels: where a method looks when it misses the item.
 
 :func:`collect_decisive_states` runs the DQN and gathers the states; :func:`score_methods` scores
 the maps with episode-bootstrap intervals and paired tests against the attention map.
@@ -28,6 +30,7 @@ from abn_torchrl.envs.counterfactual import clutter_masks, counterfactual_observ
 from abn_torchrl.envs.evaluation import base_env
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import NavQNetwork
+from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
 
 GROUND_TRUTH_SCORES = ("pointing", "mass_ratio")
 
@@ -37,7 +40,8 @@ class DecisiveStates:
     """States where hiding one clutter item changes the DQN's greedy action, one row per (state, item).
 
     ``without_item`` is the same pose rendered without the item (the counterfactual input, an
-    in-distribution deletion substrate); ``masks`` are the item's pixels in view. ``candidates``
+    in-distribution deletion substrate); ``masks`` are the item's pixels in view and ``classes`` the
+    semantic class of every pixel (whatever the DQN's input type). ``candidates``
     counts the visited states with clutter in view (within the distance, enough pixels),
     ``decisive`` those with at least one decisive item, and ``visited`` all visited states (before
     the per-episode cap on rows)."""
@@ -46,6 +50,7 @@ class DecisiveStates:
     without_item: torch.Tensor
     subgoals: torch.Tensor
     masks: torch.Tensor
+    classes: torch.Tensor
     actions: torch.Tensor
     episodes: np.ndarray
     visited: int
@@ -80,7 +85,8 @@ def collect_decisive_states(
     action never depends on the clutter gives no rows after ``max_episodes``."""
     env = make_env(env_cfg, seed=seed)
     rng = np.random.default_rng(seed)
-    rows: dict[str, list] = {key: [] for key in ("images", "without_item", "subgoals", "masks", "actions", "episodes")}
+    rows: dict[str, list] = {key: [] for key in ("images", "without_item", "subgoals", "masks", "classes", "actions",
+                                                 "episodes")}  # fmt: skip
     counts = {"visited": 0, "candidates": 0, "decisive": 0}
     current = {"episode": seed, "rows": 0}  # the episode being run, and its rows so far
 
@@ -107,6 +113,7 @@ def collect_decisive_states(
                 rows["without_item"].append(without_item)
                 rows["subgoals"].append(td["subgoal_features"].clone())
                 rows["masks"].append(torch.from_numpy(ids == core.renderer.clutter_entity_ids[i]))
+                rows["classes"].append(torch.from_numpy(core.renderer.classes_of(ids)))
                 rows["actions"].append(action)
                 rows["episodes"].append(current["episode"])
                 current["rows"] += 1
@@ -125,12 +132,14 @@ def collect_decisive_states(
     env.close()
     if not rows["images"]:  # an agent that never reacts to the clutter (the blind DQN): no rows
         return DecisiveStates(torch.empty(0), torch.empty(0), torch.empty(0), torch.empty(0, dtype=torch.bool),
-                              torch.empty(0, dtype=torch.long), np.empty(0, dtype=np.int64), **counts)  # fmt: skip
+                              torch.empty(0, dtype=torch.uint8), torch.empty(0, dtype=torch.long),
+                              np.empty(0, dtype=np.int64), **counts)  # fmt: skip
     return DecisiveStates(
         images=torch.stack(rows["images"][:states]),
         without_item=torch.stack(rows["without_item"][:states]),
         subgoals=torch.stack(rows["subgoals"][:states]),
         masks=torch.stack(rows["masks"][:states]),
+        classes=torch.stack(rows["classes"][:states]),
         actions=torch.tensor(rows["actions"][:states]),
         episodes=np.asarray(rows["episodes"][:states]),
         **counts,
@@ -157,10 +166,23 @@ def mass_ratios(maps: torch.Tensor, masks: torch.Tensor) -> np.ndarray:
     return on_item / masks.mean((1, 2))
 
 
+def class_mass(maps: torch.Tensor, classes: torch.Tensor) -> dict[str, float]:
+    """Per semantic class: the mean over states of the map's share of mass on the class's pixels, with
+    each map shifted to a minimum of 0 (a constant map gives the class's share of the pixels)."""
+    maps = maps.numpy().astype(np.float64)
+    maps = maps - maps.reshape(len(maps), -1).min(1)[:, None, None]
+    total = maps.sum((1, 2))
+    even = np.full_like(maps, 1.0 / maps[0].size)
+    maps = np.where((total > 0)[:, None, None], maps / np.where(total > 0, total, 1)[:, None, None], even)
+    classes = classes.numpy()
+    return {name: float((maps * (classes == c)).sum((1, 2)).mean()) for c, name in enumerate(SEMANTIC_CLASSES)}
+
+
 def score_methods(maps: dict[str, torch.Tensor], states: DecisiveStates, reference: str, *, dilation: int = 2,
                   n_boot: int = 2000) -> dict:  # fmt: skip
     """Per method: the pointing-game hit rate and the mean mass ratio with episode-bootstrap 95 %
-    intervals, and the paired difference to ``reference`` (bootstrap interval, Wilcoxon over episodes)."""
+    intervals, the paired difference to ``reference`` (bootstrap interval, Wilcoxon over episodes), and
+    the share of its mass per semantic class (:func:`class_mass`)."""
     per_state = {name: {"pointing": pointing_hits(m, states.masks, dilation),
                         "mass_ratio": mass_ratios(m, states.masks)} for name, m in maps.items()}  # fmt: skip
     result = {}
@@ -173,4 +195,5 @@ def score_methods(maps: dict[str, torch.Tensor], states: DecisiveStates, referen
                                          clusters=states.episodes)
                 for k, (score, values) in enumerate(scores.items())
             }  # fmt: skip
+        result[name]["class_mass"] = class_mass(maps[name], states.classes)
     return result

@@ -31,7 +31,7 @@ from abn_torchrl.config import StageJob
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.figures import save_per_action_average
-from abn_torchrl.explain.ground_truth import DecisiveStates, collect_decisive_states, score_methods
+from abn_torchrl.explain.ground_truth import DecisiveStates, class_mass, collect_decisive_states, score_methods
 from abn_torchrl.explain.metrics import INSERTION_BLUR_SIGMA, auc, causal_curve
 from abn_torchrl.explain.paper_figures import SIDES, nearest_obstacle_masks, side_of, subgoal_sweep, thirds_by_action
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
@@ -196,6 +196,7 @@ def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict
     if nearest is not None:  # a prior that never looks at the DQN: the decisive item is often the nearest obstacle
         maps[NEAREST_OBSTACLE] = torch.from_numpy(nearest).float()
     scores = score_methods(maps, truth, REFERENCE, dilation=g.dilation, n_boot=e.bootstrap)
+    counts["class_pixels"] = class_mass(torch.ones(truth.classes.shape), truth.classes)
     score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), truth.images, truth.subgoals, e.temperature)
     for k, (name, method_maps) in enumerate(maps.items()):
         curves = causal_curve(score, truth.images, method_maps, "deletion", e.step, substrate=truth.without_item,
@@ -460,6 +461,9 @@ def ground_truth_table(ground_truth: dict) -> str:
     def cell(x: dict, digits: int = 3) -> str:
         return f"{x['mean']:.{digits}f} [{x['low']:.{digits}f}, {x['high']:.{digits}f}]"
 
+    def shares(x: dict) -> str:
+        return " / ".join(f"{v:.2f}" for v in x.values())
+
     def paired(x: dict) -> str:
         p = "n/a" if x["wilcoxon_p"] is None else f"{x['wilcoxon_p']:.1e}"
         return f"{x['mean_difference']:+.3f} [{x['low']:+.3f}, {x['high']:+.3f}], p={p}"
@@ -469,23 +473,27 @@ def ground_truth_table(ground_truth: dict) -> str:
              "action; the item's pixels are then the cause. Pointing: the map's maximum on the item (dilated); mass "
              "ratio: the map's share of mass on the item over the item's share of pixels (1 = even spread); deletion "
              "to counterfactual: AUC of the DQN's probability of its action while pixels move to the render without "
-             "the item (lower is better). Intervals resample whole episodes; paired columns are attention minus the "
-             "method (Wilcoxon over episodes).", ""]  # fmt: skip
+             "the item (lower is better); class mass: the map's share of mass on the floor / wall / furniture pixels "
+             "(the pixels' own shares in the heading). Intervals resample whole episodes; paired columns are "
+             "attention minus the method (Wilcoxon over episodes).", ""]  # fmt: skip
     for run, r in ground_truth.items():
         c = r["counts"]
+        pixels = f"; pixels {shares(c['class_pixels'])}" if "class_pixels" in c else ""  # none without rows
         lines += [f"### {run}: {c['rows']} decisive (state, item) rows from {c['episodes']} episodes; the item was "
                   f"decisive in {c['decisive']} of {c['with_clutter_in_view']} states with clutter in view "
-                  f"({c['decisive_share']:.2f})", "",
-                  "| method | pointing | mass ratio | deletion to counterfactual | attention - method: pointing | "
-                  "attention - method: deletion |", "|---|---|---|---|---|---|"]  # fmt: skip
+                  f"({c['decisive_share']:.2f}){pixels}",
+                  "", "| method | pointing | mass ratio | deletion to counterfactual | class mass (floor / wall / "
+                  "furniture) | attention - method: pointing | attention - method: deletion |",
+                  "|---|---|---|---|---|---|---|"]  # fmt: skip
         if not r["methods"]:
             lines.append("| (no decisive states: the agent's action does not depend on the clutter it sees) "
-                         "| | | | | |")  # fmt: skip
+                         "| | | | | | |")  # fmt: skip
         for method, m in r["methods"].items():
             versus = m.get("paired_with_" + REFERENCE)
             extra = [paired(versus["pointing"]), paired(versus["deletion_to_counterfactual"])] if versus else ["", ""]
             lines.append(f"| {method} | {cell(m['pointing'])} | {cell(m['mass_ratio'], 2)} | "
-                         f"{cell(m['deletion_to_counterfactual'])} | " + " | ".join(extra) + " |")  # fmt: skip
+                         f"{cell(m['deletion_to_counterfactual'])} | {shares(m['class_mass'])} | "
+                         + " | ".join(extra) + " |")  # fmt: skip
         lines.append("")
     return "\n".join(lines) + "\n"
 

@@ -8,6 +8,7 @@ import math
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import sapien
@@ -16,6 +17,10 @@ from abn_torchrl.scene.appearance import Appearance, Surface, apply_camera_noise
 from abn_torchrl.scene.layout import Furniture, Layout
 
 FLOOR, WALL, FURNITURE = 0, 1, 2
+# SAPIEN's minimal camera shader (40-50 % faster than the default one; its PositionSegmentation picture,
+# camera-frame position in mm plus entity id, is what render() reads) without the BRDF lookup table that
+# costs every process 6-7 s at its first picture on lavapipe: shaders/README.md
+CAMERA_SHADERS = Path(__file__).parent / "shaders" / "camera"
 SEMANTIC_CLASSES = ("floor", "wall", "furniture")
 SEMANTIC_PALETTE = np.array([[204, 178, 140], [115, 115, 217], [217, 51, 51]], dtype=np.uint8)  # sand, blue, red
 SENSORS = ("rgb", "depth", "semantic")
@@ -77,8 +82,8 @@ def _box_mesh(half: np.ndarray, tile_m: float) -> tuple[np.ndarray, ...]:
 def render_device() -> sapien.render.RenderSystem:
     """A render system held for the whole process.
 
-    SAPIEN drops its compiled shaders when the last render system goes away, and the next scene's
-    first picture then costs seconds again; holding one keeps them for every later scene.
+    SAPIEN drops its compiled pipelines and shared resources when the last render system goes away,
+    and the next scene's first picture pays for them again; holding one keeps them for every later scene.
 
     Mesa's lavapipe rasterises on ``LP_NUM_THREADS`` threads, by default one per core; with one
     env per core (collector workers) that oversubscribes the CPU, and one thread was faster even
@@ -92,7 +97,7 @@ class HomeRenderer:
     """Renders ego views of a :class:`Layout` from a robot pose.
 
     The SAPIEN scene and camera live as long as this object; :meth:`load` swaps the layout by
-    rebuilding the actors in place (milliseconds), avoiding the seconds-long first render of a new
+    rebuilding the actors in place (milliseconds), avoiding the first render of a new
     scene; clutter items are entities of their own, replaced without touching the home. Semantic
     ids come from a lookup table from entity id to class filled while building.
     """
@@ -100,9 +105,7 @@ class HomeRenderer:
     def __init__(self, camera: CameraConfig, appearance: Appearance) -> None:
         self.camera_config = camera
         self.appearance = appearance
-        # the minimal shader: 40-50 % faster than the default one, and its PositionSegmentation
-        # picture (camera-frame position in mm plus entity id) is what render() reads
-        sapien.render.set_camera_shader_dir("minimal")
+        sapien.render.set_camera_shader_dir(str(CAMERA_SHADERS))
         render_device()
         self.scene = sapien.Scene()
         self._materials = {role: self._make_material(surface) for role, surface in appearance.surfaces.items()}
@@ -192,6 +195,10 @@ class HomeRenderer:
         finally:
             for entity, pose in zip(entities, poses, strict=True):
                 entity.set_pose(pose)
+
+    def classes_of(self, ids: np.ndarray) -> np.ndarray:
+        """The semantic class (uint8, :data:`SEMANTIC_CLASSES` order) of each per-scene entity id in ``ids``."""
+        return self._class_of_id[ids]
 
     def entity_view(self, pose: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
         """Per-pixel entity ids (H, W) and noise-free depth (H, W) in metres from robot ``pose``."""

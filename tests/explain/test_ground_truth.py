@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 from torch import nn
 
 from abn_torchrl.explain.ground_truth import (
     DecisiveStates,
+    class_mass,
     collect_decisive_states,
     mass_ratios,
     pointing_hits,
@@ -84,7 +86,8 @@ def test_scores_rank_a_map_on_the_item_above_random():
         r, c = torch.randint(0, 12, (2,), generator=generator)
         masks[i, r : r + 4, c : c + 4] = True
     images = torch.zeros(n, 3, 16, 16)
-    states = DecisiveStates(images, images, torch.zeros(n, 2), masks, torch.zeros(n), np.arange(n) // 4,
+    states = DecisiveStates(images, images, torch.zeros(n, 2), masks, masks.to(torch.uint8) * FURNITURE,
+                            torch.zeros(n), np.arange(n) // 4,
                             visited=n, candidates=n, decisive=n)  # fmt: skip
     maps = {"oracle": masks.float() + 0.01 * torch.rand(n, 16, 16, generator=generator),
             "random": torch.rand(n, 16, 16, generator=generator)}  # fmt: skip
@@ -93,6 +96,19 @@ def test_scores_rank_a_map_on_the_item_above_random():
     assert result["random"]["mass_ratio"]["low"] < 1.0 < result["random"]["mass_ratio"]["high"] + 0.2
     paired = result["random"]["paired_with_oracle"]["mass_ratio"]
     assert paired["low"] > 0 and paired["wilcoxon_p"] < 0.01
+    # the item is the only furniture: the oracle's mass is on furniture, random's spread like the pixels
+    assert result["oracle"]["class_mass"]["furniture"] > 0.9 > 0.1 > result["oracle"]["class_mass"]["floor"]
+    assert abs(result["random"]["class_mass"]["furniture"] - masks.float().mean()) < 0.02
+
+
+def test_class_mass_is_each_class_share_of_the_map():
+    classes = torch.zeros(2, 4, 4, dtype=torch.uint8)
+    classes[:, :, 2:] = FURNITURE  # right half furniture, left half floor
+    maps = torch.zeros(2, 4, 4)
+    maps[0, :, 3] = 1.0  # all on furniture
+    maps[1] = 5.0  # constant: the pixels' shares
+    shares = class_mass(maps, classes)
+    assert shares == pytest.approx({"floor": 0.25, "wall": 0.0, "furniture": 0.75})
 
 
 def centre_furniture_network() -> NavQNetwork:
@@ -123,6 +139,9 @@ def test_every_method_is_scored_on_the_decisive_states_of_a_dqn(compose_config):
     assert result["counts"]["rows"] == len(truth) >= 8
     assert set(result["methods"]) == {*METHODS, "nearest_obstacle"}  # semantic input: the image prior joins
     assert all(m.shape == truth.masks.shape for m in maps.values())
+    # the renderer's classes agree with the semantic image the DQN saw, and hold the item as furniture
+    assert torch.equal(truth.classes.long(), truth.images.argmax(1)) and (truth.classes[truth.masks] == FURNITURE).all()
+    assert sum(result["counts"]["class_pixels"].values()) == pytest.approx(1.0)
     scores = result["methods"]
     # a map of what this network reads puts more than its even share of mass on the item; random does not
     assert scores["perturbation"]["mass_ratio"]["low"] > 1.0 > scores["random"]["mass_ratio"]["low"]

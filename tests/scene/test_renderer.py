@@ -1,18 +1,22 @@
 """Tests of abn_torchrl.scene.renderer with real SAPIEN rendering (CPU, lavapipe) at 21 x 21 pixels.
 
-The first render in a process costs seconds (the renderer module then holds the render device, so
-later renderers and renders take milliseconds). The renderers are module-scoped and every test
+The first render in a process compiles the pipelines (the renderer module then holds the render
+device, so later renderers and renders take milliseconds). The renderers are module-scoped and every test
 loads the layout it needs. The image side is odd so the centre pixel lies on the optical axis.
 """
 
 from __future__ import annotations
 
 import math
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
+import sapien
 
 from abn_torchrl.scene import FLOOR, FURNITURE, SENSORS, WALL, CameraConfig, HomeRenderer, load_layout, parse_layout
+from abn_torchrl.scene import renderer as renderer_module
 from abn_torchrl.scene.appearance import REAL, SIM
 
 SIZE = 21
@@ -195,6 +199,36 @@ def test_same_pose_twice_gives_identical_sim_images(sim, living_room):
     second = sim.render((3.5, 3.0, 0.5), SENSORS)
     for key in SENSORS:
         np.testing.assert_array_equal(first[key], second[key], err_msg=key)
+
+
+def test_the_camera_shader_renders_what_sapiens_minimal_shader_renders(sim, real, living_room, monkeypatch):
+    """The shipped pack drops SAPIEN's BRDF lookup table (seconds per process); the table weights only the
+    black environment map's reflections, so both appearances' pictures stay bit-identical."""
+    monkeypatch.setattr(renderer_module, "CAMERA_SHADERS", Path(sapien.__file__).parent / "vulkan_shader" / "minimal")
+    poses = [(3.5, 3.0, 0.5), CABINET_VIEW, (5.0, 1.5, -2.0)]
+    for ours, appearance in ((sim, SIM), (real, REAL)):
+        sapiens = HomeRenderer(CAMERA, appearance)
+        for renderer in (ours, sapiens):
+            renderer.load(living_room)
+        for pose in poses:
+            expected = sapiens.render(pose, SENSORS, np.random.default_rng(0))
+            got = ours.render(pose, SENSORS, np.random.default_rng(0))
+            for key in SENSORS:
+                np.testing.assert_array_equal(got[key], expected[key], err_msg=f"{appearance.name} {key} at {pose}")
+
+
+def test_the_renderer_draws_with_the_configured_shader_pack(sim, living_room, tmp_path, monkeypatch):
+    """What makes the comparison above meaningful: a renderer made after CAMERA_SHADERS changes uses the new pack."""
+    shutil.copytree(renderer_module.CAMERA_SHADERS.parent, tmp_path, dirs_exist_ok=True)
+    composite = tmp_path / "camera" / "composite0.frag"
+    composite.write_text(composite.read_text().replace("outColor.rgb = mix(", "outColor.rgb = 1.0 - mix("))
+    monkeypatch.setattr(renderer_module, "CAMERA_SHADERS", tmp_path / "camera")
+    inverted = HomeRenderer(CAMERA, SIM)
+    for renderer in (sim, inverted):
+        renderer.load(living_room)
+    ours, theirs = (r.render(CABINET_VIEW, ("rgb", "semantic")) for r in (sim, inverted))
+    np.testing.assert_array_equal(theirs["semantic"], ours["semantic"])
+    assert np.abs(theirs["rgb"].astype(int) + ours["rgb"] - 255).max() <= 1  # the colours, inverted
 
 
 def test_real_rgb_differs_from_sim_but_semantic_is_identical(sim, real, living_room):
