@@ -9,6 +9,10 @@ method is scored by
   (ties between maximal pixels count by their share on the item, the expected hit of a random pick);
 - the **mass ratio**: the share of the map's mass on the item over the item's share of the pixels
   (1 = no better than spreading mass evenly; maps are shifted to a minimum of 0 first);
+- the **ratio among obstacles**: the same ratio within the furniture pixels only (the item's share of
+  the map's furniture mass over its share of the furniture pixels). A map that lights up every
+  obstacle alike scores 1: this one asks for the obstacle that decided, not for obstacles. States
+  whose only furniture in view is the item score 1 for every method;
 - the **class mass**: the share of the map's mass on each semantic class (floor, wall, furniture),
   beside each class's share of the pixels: where a method looks when it misses the item.
 
@@ -32,7 +36,7 @@ from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import NavQNetwork
 from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
 
-GROUND_TRUTH_SCORES = ("pointing", "mass_ratio")
+GROUND_TRUTH_SCORES = ("pointing", "mass_ratio", "obstacle_ratio")
 
 
 @dataclass
@@ -166,6 +170,19 @@ def mass_ratios(maps: torch.Tensor, masks: torch.Tensor) -> np.ndarray:
     return on_item / masks.mean((1, 2))
 
 
+def obstacle_ratios(maps: torch.Tensor, masks: torch.Tensor, classes: torch.Tensor) -> np.ndarray:
+    """Per map: (its mass on the mask / its mass on furniture) / (mask pixels / furniture pixels), each map
+    shifted to a minimum of 0; 1 where the map has no mass on furniture or the mask is all the furniture."""
+    maps, masks = maps.numpy().astype(np.float64), masks.numpy()
+    furniture = classes.numpy() == SEMANTIC_CLASSES.index("furniture")
+    maps = maps - maps.reshape(len(maps), -1).min(1)[:, None, None]
+    on_furniture = (maps * furniture).sum((1, 2))
+    pixel_share = masks.sum((1, 2)) / np.maximum(furniture.sum((1, 2)), 1)
+    mass_share = np.where(on_furniture > 0, (maps * masks).sum((1, 2)) / np.where(on_furniture > 0, on_furniture, 1),
+                          pixel_share)  # fmt: skip
+    return mass_share / pixel_share
+
+
 def class_mass(maps: torch.Tensor, classes: torch.Tensor) -> dict[str, float]:
     """Per semantic class: the mean over states of the map's share of mass on the class's pixels, with
     each map shifted to a minimum of 0 (a constant map gives the class's share of the pixels)."""
@@ -184,7 +201,9 @@ def score_methods(maps: dict[str, torch.Tensor], states: DecisiveStates, referen
     intervals, the paired difference to ``reference`` (bootstrap interval, Wilcoxon over episodes), and
     the share of its mass per semantic class (:func:`class_mass`)."""
     per_state = {name: {"pointing": pointing_hits(m, states.masks, dilation),
-                        "mass_ratio": mass_ratios(m, states.masks)} for name, m in maps.items()}  # fmt: skip
+                        "mass_ratio": mass_ratios(m, states.masks),
+                        "obstacle_ratio": obstacle_ratios(m, states.masks, states.classes)}
+                 for name, m in maps.items()}  # fmt: skip
     result = {}
     for name, scores in per_state.items():
         result[name] = {score: bootstrap_mean(values, n_boot=n_boot, seed=k, clusters=states.episodes)

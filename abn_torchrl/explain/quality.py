@@ -39,6 +39,7 @@ from abn_torchrl.explain.saliency import gaussian_blur, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
+from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
 from abn_torchrl.transforms.segmentation import class_image
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
@@ -197,6 +198,8 @@ def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict
         maps[NEAREST_OBSTACLE] = torch.from_numpy(nearest).float()
     scores = score_methods(maps, truth, REFERENCE, dilation=g.dilation, n_boot=e.bootstrap)
     counts["class_pixels"] = class_mass(torch.ones(truth.classes.shape), truth.classes)
+    other_furniture = (truth.classes == SEMANTIC_CLASSES.index("furniture")) & ~truth.masks
+    counts["other_obstacles_in_view"] = float(other_furniture.flatten(1).any(1).float().mean())
     score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), truth.images, truth.subgoals, e.temperature)
     for k, (name, method_maps) in enumerate(maps.items()):
         curves = causal_curve(score, truth.images, method_maps, "deletion", e.step, substrate=truth.without_item,
@@ -471,29 +474,37 @@ def ground_truth_table(ground_truth: dict) -> str:
     lines = ["## Ground truth: decisive clutter items (counterfactual renders)", "",
              "A state is decisive when rendering the same pose without one clutter item changes the DQN's greedy "
              "action; the item's pixels are then the cause. Pointing: the map's maximum on the item (dilated); mass "
-             "ratio: the map's share of mass on the item over the item's share of pixels (1 = even spread); deletion "
+             "ratio: the map's share of mass on the item over the item's share of pixels (1 = even spread); among "
+             "obstacles: the same ratio within the furniture pixels (1 = every obstacle alike; the share of rows with "
+             "other furniture in view is in the heading); deletion "
              "to counterfactual: AUC of the DQN's probability of its action while pixels move to the render without "
              "the item (lower is better); class mass: the map's share of mass on the floor / wall / furniture pixels "
              "(the pixels' own shares in the heading). Intervals resample whole episodes; paired columns are "
              "attention minus the method (Wilcoxon over episodes).", ""]  # fmt: skip
     for run, r in ground_truth.items():
         c = r["counts"]
-        pixels = f"; pixels {shares(c['class_pixels'])}" if "class_pixels" in c else ""  # none without rows
+        pixels = (
+            f"; pixels {shares(c['class_pixels'])}; other furniture in view in "
+            f"{c['other_obstacles_in_view']:.2f} of the rows"
+            if "class_pixels" in c
+            else ""
+        )  # none without rows
         lines += [f"### {run}: {c['rows']} decisive (state, item) rows from {c['episodes']} episodes; the item was "
                   f"decisive in {c['decisive']} of {c['with_clutter_in_view']} states with clutter in view "
                   f"({c['decisive_share']:.2f}){pixels}",
-                  "", "| method | pointing | mass ratio | deletion to counterfactual | class mass (floor / wall / "
-                  "furniture) | attention - method: pointing | attention - method: deletion |",
-                  "|---|---|---|---|---|---|---|"]  # fmt: skip
+                  "", "| method | pointing | mass ratio | among obstacles | deletion to counterfactual | class mass "
+                  "(floor / wall / furniture) | attention - method: pointing | attention - method: among obstacles | "
+                  "attention - method: deletion |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
         if not r["methods"]:
             lines.append("| (no decisive states: the agent's action does not depend on the clutter it sees) "
-                         "| | | | | | |")  # fmt: skip
+                         "| | | | | | | | |")  # fmt: skip
         for method, m in r["methods"].items():
             versus = m.get("paired_with_" + REFERENCE)
-            extra = [paired(versus["pointing"]), paired(versus["deletion_to_counterfactual"])] if versus else ["", ""]
+            extra = ([paired(versus[k]) for k in ("pointing", "obstacle_ratio", "deletion_to_counterfactual")]
+                     if versus else ["", "", ""])  # fmt: skip
             lines.append(f"| {method} | {cell(m['pointing'])} | {cell(m['mass_ratio'], 2)} | "
-                         f"{cell(m['deletion_to_counterfactual'])} | {shares(m['class_mass'])} | "
-                         + " | ".join(extra) + " |")  # fmt: skip
+                         f"{cell(m['obstacle_ratio'], 2)} | {cell(m['deletion_to_counterfactual'])} | "
+                         f"{shares(m['class_mass'])} | " + " | ".join(extra) + " |")  # fmt: skip
         lines.append("")
     return "\n".join(lines) + "\n"
 

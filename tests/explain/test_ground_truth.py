@@ -12,6 +12,7 @@ from abn_torchrl.explain.ground_truth import (
     class_mass,
     collect_decisive_states,
     mass_ratios,
+    obstacle_ratios,
     pointing_hits,
     score_methods,
 )
@@ -22,7 +23,7 @@ from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
 
 ENV = {"input": "semantic", "layout": ["empty_room"], "image_size": 32, "max_steps": 40, "planner_min_iterations": 200,
        "camera_fov_deg": 120.0, "clutter": {"min_count": 2, "max_count": 3, "blocking": 1}}  # fmt: skip
-FURNITURE = SEMANTIC_CLASSES.index("furniture")  # its one-hot channel (clutter is furniture)
+FLOOR, FURNITURE = SEMANTIC_CLASSES.index("floor"), SEMANTIC_CLASSES.index("furniture")  # one-hot channels
 
 
 class CentreFurniture(nn.Module):
@@ -99,6 +100,21 @@ def test_scores_rank_a_map_on_the_item_above_random():
     # the item is the only furniture: the oracle's mass is on furniture, random's spread like the pixels
     assert result["oracle"]["class_mass"]["furniture"] > 0.9 > 0.1 > result["oracle"]["class_mass"]["floor"]
     assert abs(result["random"]["class_mass"]["furniture"] - masks.float().mean()) < 0.02
+
+
+def test_ratio_among_obstacles_asks_for_the_item_not_for_any_obstacle():
+    classes = torch.zeros(3, 4, 4, dtype=torch.uint8)
+    classes[:, :, 2:] = FURNITURE  # columns 2-3 furniture; the item is column 3
+    masks = torch.zeros(3, 4, 4, dtype=torch.bool)
+    masks[:, :, 3] = True
+    maps = torch.zeros(3, 4, 4)
+    maps[0, :, 3] = 1.0  # on the item only
+    maps[1, :, 2:] = 1.0  # on every obstacle alike
+    maps[2, :, 0] = 1.0  # on the floor only: no preference among obstacles
+    np.testing.assert_allclose(obstacle_ratios(maps, masks, classes), [2.0, 1.0, 1.0])
+    np.testing.assert_allclose(mass_ratios(maps, masks), [4.0, 2.0, 0.0])  # unlike the plain mass ratio
+    classes[:, :, 2] = FLOOR  # the item is all the furniture in view: 1 whatever the map
+    np.testing.assert_allclose(obstacle_ratios(maps, masks, classes), [1.0, 1.0, 1.0])
 
 
 def test_class_mass_is_each_class_share_of_the_map():
