@@ -28,11 +28,12 @@ def describe_inputs(env: dict) -> str:
             f"{''.join(', ' + m for m in memory)}), trained on layouts {', '.join(env['layout'])}")  # fmt: skip
 
 
-def evaluation_lines(evaluation: list[dict]) -> list[str]:
-    """One card line per evaluated column (rows of ``navigation.json``)."""
+def evaluation_lines(evaluation: list[dict], baseline: bool = False) -> list[str]:
+    """One card line per evaluated column (rows of ``navigation.json``); a ``baseline`` line names its agent."""
     lines = []
     for row in evaluation:
         where = f"{row['column']} homes ({', '.join(row['layouts'])})" if "column" in row else "evaluation"
+        where = f"baseline `{row['agent']}`, {where}" if baseline else where
         clutter = f" ({row['clutter_collisions']} with clutter)" if "clutter_collisions" in row else ""
         reliance = row.get("camera_reliance")
         relies = (f", camera reliance {reliance['share']:.2f} ({reliance['changed']} of {reliance['states']} states)"
@@ -50,6 +51,13 @@ def agent_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
     return [row for row in rows if row.get("checkpoint") and same_agent(row["checkpoint"], run)]
 
 
+def baseline_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
+    """The rows of one ``navigation.json`` that evaluated another agent than ``run`` (a scripted baseline or
+    another checkpoint, e.g. the blind DQN), for the card's comparison lines."""
+    rows = [navigation] if isinstance(navigation, dict) else navigation
+    return [row for row in rows if not (row.get("checkpoint") and same_agent(row["checkpoint"], run))]
+
+
 def same_agent(a: str | Path, b: str | Path) -> bool:
     """Whether two checkpoint arguments (files or run folders) name the same DQN checkpoint file."""
     return checkpoint_path(a, "dqn").resolve() == checkpoint_path(b, "dqn").resolve()
@@ -64,9 +72,10 @@ def distilled_branch(distill_run: Path, run: Path) -> tuple[dict, dict]:
 
 
 def export_agent(run: Path, destination: Path, evaluation: list[dict], command: str,
-                 branch: Path | None = None) -> tuple[Path, ...]:  # fmt: skip
+                 branch: Path | None = None, baselines: list[dict] = ()) -> tuple[Path, ...]:  # fmt: skip
     """Write the agent (networks and config of the run's checkpoint) and its model card; ``evaluation`` is
-    evaluate's ``navigation.json`` rows of this agent. With ``branch`` (a distill run on it), its attention
+    evaluate's ``navigation.json`` rows of this agent, ``baselines`` rows of agents to compare it with on the
+    same trials (the card lists them after its own). With ``branch`` (a distill run on it), its attention
     branch goes beside it as ``attention_<name without dqn_>.pt``, pointing at the exported agent. Every
     input is checked before the first file is written."""
     state = load_checkpoint(run, "dqn")
@@ -93,6 +102,7 @@ def export_agent(run: Path, destination: Path, evaluation: list[dict], command: 
             f"{train['num_workers']} collector workers)",
             f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine",
             *evaluation_lines(evaluation),
+            *evaluation_lines(baselines, baseline=True),
             *branch_lines,
             f'- load: `abn_torchrl.agents.load_dqn("{destination}")`\n',
         ]),
@@ -108,6 +118,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="navigation.json files of python -m abn_torchrl.evaluate with RUN among its "
                              "checkpoints (e.g. one with the seen and unseen columns, one with the real one); "
                              "RUN's rows are kept")  # fmt: skip
+    parser.add_argument("--baselines", type=Path, nargs="+", default=[],
+                        help="navigation.json files whose rows of other agents (the follower, the blind DQN) on "
+                             "the same trials go on the card for comparison")  # fmt: skip
     parser.add_argument("--command", required=True, help="the training command, for the model card")
     parser.add_argument("--branch", type=Path, default=None, help="a distill run on RUN: its branch is exported too")
     parser.add_argument("--out-dir", type=Path, default=Path("checkpoints"))
@@ -117,7 +130,8 @@ def main(argv: list[str] | None = None) -> int:
         parser.error(f"--evaluation {' '.join(map(str, args.evaluation))} holds no row of {args.run} (python -m "
                      "abn_torchrl.evaluate checkpoint=RUN)")  # fmt: skip
     try:
-        written = export_agent(args.run, args.out_dir / f"{args.name}.pt", rows, args.command, args.branch)
+        baselines = [row for path in args.baselines for row in baseline_rows(json.loads(path.read_text()), args.run)]
+        written = export_agent(args.run, args.out_dir / f"{args.name}.pt", rows, args.command, args.branch, baselines)
     except CheckpointError as err:
         parser.error(str(err))
     for path in written:

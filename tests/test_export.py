@@ -12,13 +12,13 @@ from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
 from abn_torchrl.export import main
 
 
-def row(checkpoint: str | None, column: str, successes: int) -> dict:
-    return {"checkpoint": checkpoint, "column": column, "layouts": ["living_room"], "trials": 10,
+def row(checkpoint: str | None, column: str, successes: int, agent: str = "dqn") -> dict:
+    return {"checkpoint": checkpoint, "agent": agent, "column": column, "layouts": ["living_room"], "trials": 10,
             "successes": successes, "collisions": 2, "mean_final_distance_m": 0.5, "spl": 0.4}  # fmt: skip
 
 
-def export(run, tmp_path, *evaluation, branch=None) -> list[str]:
-    extra = ["--branch", str(branch)] if branch else []
+def export(run, tmp_path, *evaluation, branch=None, baselines=()) -> list[str]:
+    extra = (["--branch", str(branch)] if branch else []) + (["--baselines", *map(str, baselines)] if baselines else [])
     return [str(run), "--name", "dqn_semantic", "--evaluation", *map(str, evaluation), "--command", "train ...",
             "--out-dir", str(tmp_path / "out"), *extra]  # fmt: skip
 
@@ -44,6 +44,23 @@ def test_the_card_keeps_the_agent_rows_of_every_file_and_the_branch_follows_the_
     exported_dqn = tmp_path / "out" / "dqn_semantic.pt"
     assert load_checkpoint(branch_file, "attention_branch")["dqn_checkpoint"] == str(exported_dqn)
     load_branch(branch_file, load_dqn_network(exported_dqn)[0])
+
+
+def test_baseline_rows_of_other_agents_follow_the_agents_own(tiny_distill_run, tmp_path):
+    distill_run, _ = tiny_distill_run
+    agent = load_checkpoint(distill_run, "attention_branch")["dqn_checkpoint"]
+    mine, baselines = tmp_path / "mine.json", tmp_path / "baselines.json"
+    mine.write_text(json.dumps(row(agent, "seen", 7)))
+    baselines.write_text(json.dumps([row(None, "seen", 0, "follower"), row("blind.pt", "seen", 1, "blind"),
+                                     row(agent, "seen", 6)]))  # fmt: skip
+    main(export(agent, tmp_path, mine, baselines=[baselines]))
+    lines = [line for line in (tmp_path / "out" / "dqn_semantic.md").read_text().splitlines() if "held-out" in line]
+    assert [line.split(" held-out")[0] for line in lines] == [
+        "- seen homes (living_room), 10",
+        "- baseline `follower`, seen homes (living_room), 10",
+        "- baseline `blind`, seen homes (living_room), 10",
+    ]
+    assert "7/10" in lines[0] and "0/10" in lines[1] and "1/10" in lines[2] and "6/10" not in " ".join(lines)
 
 
 def test_no_row_of_the_agent_or_a_branch_of_another_dqn_is_refused(tiny_distill_run, tmp_path, capsys):
