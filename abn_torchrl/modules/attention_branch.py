@@ -28,7 +28,7 @@ class AttentionBranch(nn.Module):
         hidden: widths of the 3x3 conv layers before the final 1x1 conv to k channels.
     """
 
-    def __init__(self, in_channels: int, n_actions: int = 3, hidden: Sequence[int] = (16, 16, 16)) -> None:
+    def __init__(self, in_channels: int, n_actions: int = 3, hidden: Sequence[int] = (32,)) -> None:
         super().__init__()
         layers, previous = [], in_channels
         for width in hidden:

@@ -12,5 +12,5 @@ lr: 0.1
 momentum: 0.9
 weight_decay: 1.0e-4
 batch_size: 128
-hidden: [16, 16, 16]       # 3x3 conv widths before the 1x1 conv to one channel per action (docs/attention.md: depth beats width)
+hidden: [32]               # 3x3 conv widths before the 1x1 conv to one channel per action (docs/attention.md: deeper agrees more, points worse)
 map_variant: mean          # mean (the paper's) | action (the chosen action's channel)
