@@ -7,6 +7,8 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-stamp
 ARGS ?=
 PYTEST_ARGS ?=
+# pytest-xdist processes (auto: one per core); 0 runs the tests in the pytest process itself
+PYTEST_WORKERS ?= auto
 
 .PHONY: run test setup system probe bench bench-scale lint
 
@@ -14,7 +16,7 @@ run: setup
 	$(PY) -m abn_torchrl.pipeline $(ARGS)
 
 test: setup
-	$(PY) -m pytest $(PYTEST_ARGS)
+	$(PY) -m pytest -n $(PYTEST_WORKERS) $(PYTEST_ARGS)
 
 setup: system $(STAMP) probe
 
