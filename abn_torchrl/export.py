@@ -52,10 +52,11 @@ def agent_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
 
 
 def baseline_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
-    """The rows of one ``navigation.json`` that evaluated another agent than ``run`` (a scripted baseline or
-    another checkpoint, e.g. the blind DQN), for the card's comparison lines."""
+    """The rows of one ``navigation.json`` that evaluated an agent without the camera (input ``blind``: the
+    scripted follower, the blind DQN) other than ``run``, for the card's comparison lines."""
     rows = [navigation] if isinstance(navigation, dict) else navigation
-    return [row for row in rows if not (row.get("checkpoint") and same_agent(row["checkpoint"], run))]
+    return [row for row in rows if row.get("input") == "blind"
+            and not (row.get("checkpoint") and same_agent(row["checkpoint"], run))]  # fmt: skip
 
 
 def same_agent(a: str | Path, b: str | Path) -> bool:
@@ -74,7 +75,7 @@ def distilled_branch(distill_run: Path, run: Path) -> tuple[dict, dict]:
 def export_agent(run: Path, destination: Path, evaluation: list[dict], command: str,
                  branch: Path | None = None, baselines: list[dict] = ()) -> tuple[Path, ...]:  # fmt: skip
     """Write the agent (networks and config of the run's checkpoint) and its model card; ``evaluation`` is
-    evaluate's ``navigation.json`` rows of this agent, ``baselines`` rows of agents to compare it with on the
+    evaluate's ``navigation.json`` rows of this agent, ``baselines`` rows of agents without the camera on the
     same trials (the card lists them after its own). With ``branch`` (a distill run on it), its attention
     branch goes beside it as ``attention_<name without dqn_>.pt``, pointing at the exported agent. Every
     input is checked before the first file is written."""
@@ -119,8 +120,8 @@ def main(argv: list[str] | None = None) -> int:
                              "checkpoints (e.g. one with the seen and unseen columns, one with the real one); "
                              "RUN's rows are kept")  # fmt: skip
     parser.add_argument("--baselines", type=Path, nargs="+", default=[],
-                        help="navigation.json files whose rows of other agents (the follower, the blind DQN) on "
-                             "the same trials go on the card for comparison")  # fmt: skip
+                        help="navigation.json files whose rows of agents without the camera (the follower, the "
+                             "blind DQN) on the same trials go on the card for comparison")  # fmt: skip
     parser.add_argument("--command", required=True, help="the training command, for the model card")
     parser.add_argument("--branch", type=Path, default=None, help="a distill run on RUN: its branch is exported too")
     parser.add_argument("--out-dir", type=Path, default=Path("checkpoints"))

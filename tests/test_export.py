@@ -12,9 +12,10 @@ from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
 from abn_torchrl.export import main
 
 
-def row(checkpoint: str | None, column: str, successes: int, agent: str = "dqn") -> dict:
-    return {"checkpoint": checkpoint, "agent": agent, "column": column, "layouts": ["living_room"], "trials": 10,
-            "successes": successes, "collisions": 2, "mean_final_distance_m": 0.5, "spl": 0.4}  # fmt: skip
+def row(checkpoint: str | None, column: str, successes: int, agent: str = "dqn", input: str = "semantic") -> dict:
+    return {"checkpoint": checkpoint, "agent": agent, "input": input, "column": column, "layouts": ["living_room"],
+            "trials": 10, "successes": successes, "collisions": 2, "mean_final_distance_m": 0.5,
+            "spl": 0.4}  # fmt: skip
 
 
 def export(run, tmp_path, *evaluation, branch=None, baselines=()) -> list[str]:
@@ -46,13 +47,13 @@ def test_the_card_keeps_the_agent_rows_of_every_file_and_the_branch_follows_the_
     load_branch(branch_file, load_dqn_network(exported_dqn)[0])
 
 
-def test_baseline_rows_of_other_agents_follow_the_agents_own(tiny_distill_run, tmp_path):
+def test_rows_of_agents_without_the_camera_follow_the_agents_own(tiny_distill_run, tmp_path):
     distill_run, _ = tiny_distill_run
     agent = load_checkpoint(distill_run, "attention_branch")["dqn_checkpoint"]
     mine, baselines = tmp_path / "mine.json", tmp_path / "baselines.json"
     mine.write_text(json.dumps(row(agent, "seen", 7)))
-    baselines.write_text(json.dumps([row(None, "seen", 0, "follower"), row("blind.pt", "seen", 1, "blind"),
-                                     row(agent, "seen", 6)]))  # fmt: skip
+    without_camera = [row(None, "seen", 0, "follower", "blind"), row("b.pt", "seen", 1, "blind", "blind")]
+    baselines.write_text(json.dumps([*without_camera, row(agent, "seen", 6), row("other.pt", "seen", 8)]))
     main(export(agent, tmp_path, mine, baselines=[baselines]))
     lines = [line for line in (tmp_path / "out" / "dqn_semantic.md").read_text().splitlines() if "held-out" in line]
     assert [line.split(" held-out")[0] for line in lines] == [
@@ -60,7 +61,8 @@ def test_baseline_rows_of_other_agents_follow_the_agents_own(tiny_distill_run, t
         "- baseline `follower`, seen homes (living_room), 10",
         "- baseline `blind`, seen homes (living_room), 10",
     ]
-    assert "7/10" in lines[0] and "0/10" in lines[1] and "1/10" in lines[2] and "6/10" not in " ".join(lines)
+    assert "7/10" in lines[0] and "0/10" in lines[1] and "1/10" in lines[2]
+    assert "6/10" not in " ".join(lines) and "8/10" not in " ".join(lines)  # the agent itself, another camera agent
 
 
 def test_no_row_of_the_agent_or_a_branch_of_another_dqn_is_refused(tiny_distill_run, tmp_path, capsys):
