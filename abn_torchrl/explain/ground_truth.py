@@ -197,8 +197,8 @@ def class_mass(maps: torch.Tensor, classes: torch.Tensor) -> dict[str, float]:
 
 def score_methods(maps: dict[str, torch.Tensor], states: DecisiveStates, reference: str, *, dilation: int = 2,
                   n_boot: int = 2000) -> dict:  # fmt: skip
-    """Per method: the pointing-game hit rate and the mean mass ratio with episode-bootstrap 95 %
-    intervals, the paired difference to ``reference`` (bootstrap interval, Wilcoxon over episodes), and
+    """Per method: the pointing-game hit rate, the mean mass ratio and the mean ratio among obstacles with
+    episode-bootstrap 95 % intervals, the paired difference to ``reference`` (bootstrap interval, Wilcoxon over episodes), and
     the share of its mass per semantic class (:func:`class_mass`)."""
     per_state = {name: {"pointing": pointing_hits(m, states.masks, dilation),
                         "mass_ratio": mass_ratios(m, states.masks),
