@@ -44,19 +44,26 @@ def evaluation_lines(evaluation: list[dict], baseline: bool = False) -> list[str
     return lines
 
 
+def is_agent_row(row: dict, run: str | Path) -> bool:
+    """Whether a ``navigation.json`` row evaluated the checkpoint of ``run`` (a file or a run folder)."""
+    return bool(row.get("checkpoint")) and same_agent(row["checkpoint"], run)
+
+
 def agent_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
-    """The rows of one ``navigation.json`` (one result or a list) that evaluated the checkpoint of ``run``
-    (a file or a run folder), not another agent's or a baseline's."""
-    rows = [navigation] if isinstance(navigation, dict) else navigation
-    return [row for row in rows if row.get("checkpoint") and same_agent(row["checkpoint"], run)]
+    """The rows of one ``navigation.json`` (one result or a list) that evaluated the checkpoint of ``run``,
+    not another agent's or a baseline's."""
+    return [row for row in as_rows(navigation) if is_agent_row(row, run)]
 
 
 def baseline_rows(navigation: dict | list[dict], run: str | Path) -> list[dict]:
     """The rows of one ``navigation.json`` that evaluated an agent without the camera (input ``blind``: the
     scripted follower, the blind DQN) other than ``run``, for the card's comparison lines."""
-    rows = [navigation] if isinstance(navigation, dict) else navigation
-    return [row for row in rows if row.get("input") == "blind"
-            and not (row.get("checkpoint") and same_agent(row["checkpoint"], run))]  # fmt: skip
+    return [row for row in as_rows(navigation) if row.get("input") == "blind" and not is_agent_row(row, run)]
+
+
+def as_rows(navigation: dict | list[dict]) -> list[dict]:
+    """``navigation.json``'s rows: evaluate writes a lone result as one object."""
+    return [navigation] if isinstance(navigation, dict) else navigation
 
 
 def same_agent(a: str | Path, b: str | Path) -> bool:

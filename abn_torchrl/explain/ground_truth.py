@@ -34,7 +34,7 @@ from abn_torchrl.envs.counterfactual import clutter_masks, counterfactual_observ
 from abn_torchrl.envs.evaluation import base_env
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import NavQNetwork
-from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
+from abn_torchrl.scene.renderer import FURNITURE, SEMANTIC_CLASSES
 
 GROUND_TRUTH_SCORES = ("pointing", "mass_ratio", "obstacle_ratio")
 
@@ -63,6 +63,16 @@ class DecisiveStates:
 
     def __len__(self) -> int:
         return len(self.images)
+
+    @property
+    def class_pixels(self) -> dict[str, float]:
+        """Each semantic class's share of the rows' pixels (what a map spread evenly puts on it)."""
+        return {name: float((self.classes == c).float().mean()) for c, name in enumerate(SEMANTIC_CLASSES)}
+
+    @property
+    def other_obstacles_share(self) -> float:
+        """Share of the rows with furniture in view besides the decisive item."""
+        return float(((self.classes == FURNITURE) & ~self.masks).flatten(1).any(1).float().mean())
 
     @property
     def decisive_share(self) -> float:
@@ -160,46 +170,45 @@ def pointing_hits(maps: torch.Tensor, masks: torch.Tensor, dilation: int = 2) ->
     return (peak & grown).sum((1, 2)) / peak.sum((1, 2))
 
 
+def mass_shares(maps: torch.Tensor, region: np.ndarray, within: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Per map (shifted to a minimum of 0): the share of its mass within ``within`` (default: all pixels)
+    that lies on ``region`` (N, H, W bools), and the share of those pixels that ``region`` covers. A map
+    with no mass there counts as spread evenly (its share is the pixels')."""
+    maps = maps.numpy().astype(np.float64)
+    maps = maps - maps.reshape(len(maps), -1).min(1)[:, None, None]
+    within = np.ones_like(region) if within is None else within
+    pixels = (region & within).sum((1, 2)) / np.maximum(within.sum((1, 2)), 1)
+    total = (maps * within).sum((1, 2))
+    mass = np.where(total > 0, (maps * (region & within)).sum((1, 2)) / np.where(total > 0, total, 1), pixels)
+    return mass, pixels
+
+
 def mass_ratios(maps: torch.Tensor, masks: torch.Tensor) -> np.ndarray:
     """Per map: (map mass on the mask / total mass) / (mask pixels / all pixels), with each map shifted
     to a minimum of 0; a constant map scores 1."""
-    maps, masks = maps.numpy().astype(np.float64), masks.numpy()
-    maps = maps - maps.reshape(len(maps), -1).min(1)[:, None, None]
-    total = maps.sum((1, 2))
-    on_item = np.where(total > 0, (maps * masks).sum((1, 2)) / np.where(total > 0, total, 1), masks.mean((1, 2)))
-    return on_item / masks.mean((1, 2))
+    mass, pixels = mass_shares(maps, masks.numpy())
+    return mass / pixels
 
 
 def obstacle_ratios(maps: torch.Tensor, masks: torch.Tensor, classes: torch.Tensor) -> np.ndarray:
     """Per map: (its mass on the mask / its mass on furniture) / (mask pixels / furniture pixels), each map
     shifted to a minimum of 0; 1 where the map has no mass on furniture or the mask is all the furniture."""
-    maps, masks = maps.numpy().astype(np.float64), masks.numpy()
-    furniture = classes.numpy() == SEMANTIC_CLASSES.index("furniture")
-    maps = maps - maps.reshape(len(maps), -1).min(1)[:, None, None]
-    on_furniture = (maps * furniture).sum((1, 2))
-    pixel_share = masks.sum((1, 2)) / np.maximum(furniture.sum((1, 2)), 1)
-    mass_share = np.where(on_furniture > 0, (maps * masks).sum((1, 2)) / np.where(on_furniture > 0, on_furniture, 1),
-                          pixel_share)  # fmt: skip
-    return mass_share / pixel_share
+    mass, pixels = mass_shares(maps, masks.numpy(), within=classes.numpy() == FURNITURE)
+    return mass / pixels
 
 
 def class_mass(maps: torch.Tensor, classes: torch.Tensor) -> dict[str, float]:
     """Per semantic class: the mean over states of the map's share of mass on the class's pixels, with
     each map shifted to a minimum of 0 (a constant map gives the class's share of the pixels)."""
-    maps = maps.numpy().astype(np.float64)
-    maps = maps - maps.reshape(len(maps), -1).min(1)[:, None, None]
-    total = maps.sum((1, 2))
-    even = np.full_like(maps, 1.0 / maps[0].size)
-    maps = np.where((total > 0)[:, None, None], maps / np.where(total > 0, total, 1)[:, None, None], even)
-    classes = classes.numpy()
-    return {name: float((maps * (classes == c)).sum((1, 2)).mean()) for c, name in enumerate(SEMANTIC_CLASSES)}
+    return {name: float(mass_shares(maps, classes.numpy() == c)[0].mean()) for c, name in enumerate(SEMANTIC_CLASSES)}
 
 
 def score_methods(maps: dict[str, torch.Tensor], states: DecisiveStates, reference: str, *, dilation: int = 2,
                   n_boot: int = 2000) -> dict:  # fmt: skip
     """Per method: the pointing-game hit rate, the mean mass ratio and the mean ratio among obstacles with
-    episode-bootstrap 95 % intervals, the paired difference to ``reference`` (bootstrap interval, Wilcoxon over episodes), and
-    the share of its mass per semantic class (:func:`class_mass`)."""
+    episode-bootstrap 95 % intervals, the paired difference to ``reference`` (bootstrap interval, Wilcoxon
+    over episodes), and the share of its mass per semantic class (:func:`class_mass`)."""
     per_state = {name: {"pointing": pointing_hits(m, states.masks, dilation),
                         "mass_ratio": mass_ratios(m, states.masks),
                         "obstacle_ratio": obstacle_ratios(m, states.masks, states.classes)}

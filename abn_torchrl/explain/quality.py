@@ -31,7 +31,7 @@ from abn_torchrl.config import StageJob
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
 from abn_torchrl.envs.core import ACTION_NAMES
 from abn_torchrl.explain.figures import save_per_action_average
-from abn_torchrl.explain.ground_truth import DecisiveStates, class_mass, collect_decisive_states, score_methods
+from abn_torchrl.explain.ground_truth import DecisiveStates, collect_decisive_states, score_methods
 from abn_torchrl.explain.metrics import INSERTION_BLUR_SIGMA, auc, causal_curve
 from abn_torchrl.explain.paper_figures import SIDES, nearest_obstacle_masks, side_of, subgoal_sweep, thirds_by_action
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
@@ -39,7 +39,6 @@ from abn_torchrl.explain.saliency import gaussian_blur, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
-from abn_torchrl.scene.renderer import SEMANTIC_CLASSES
 from abn_torchrl.transforms.segmentation import class_image
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
@@ -197,9 +196,7 @@ def ground_truth_of_run(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict
     if nearest is not None:  # a prior that never looks at the DQN: the decisive item is often the nearest obstacle
         maps[NEAREST_OBSTACLE] = torch.from_numpy(nearest).float()
     scores = score_methods(maps, truth, REFERENCE, dilation=g.dilation, n_boot=e.bootstrap)
-    counts["class_pixels"] = class_mass(torch.ones(truth.classes.shape), truth.classes)
-    other_furniture = (truth.classes == SEMANTIC_CLASSES.index("furniture")) & ~truth.masks
-    counts["other_obstacles_in_view"] = float(other_furniture.flatten(1).any(1).float().mean())
+    counts |= {"class_pixels": truth.class_pixels, "other_obstacles_in_view": truth.other_obstacles_share}
     score = score_function(ExplainedQNetwork(dqn, branch, "mean").eval(), truth.images, truth.subgoals, e.temperature)
     for k, (name, method_maps) in enumerate(maps.items()):
         curves = causal_curve(score, truth.images, method_maps, "deletion", e.step, substrate=truth.without_item,

@@ -158,6 +158,7 @@ def test_every_method_is_scored_on_the_decisive_states_of_a_dqn(compose_config):
     # the renderer's classes agree with the semantic image the DQN saw, and hold the item as furniture
     assert torch.equal(truth.classes.long(), truth.images.argmax(1)) and (truth.classes[truth.masks] == FURNITURE).all()
     assert sum(result["counts"]["class_pixels"].values()) == pytest.approx(1.0)
+    assert result["counts"]["class_pixels"] == pytest.approx(class_mass(torch.ones(truth.masks.shape), truth.classes))
     scores = result["methods"]
     # a map of what this network reads puts more than its even share of mass on the item; random does not
     assert scores["perturbation"]["mass_ratio"]["low"] > 1.0 > scores["random"]["mass_ratio"]["low"]
