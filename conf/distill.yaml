@@ -4,7 +4,7 @@ defaults:
   - distill: default
   - maps: default
   - _self_
-  - preset: null             # preset=quick | paper
+  - preset: null             # preset=quick | paper | clutter
 
 dqn_checkpoint: ???          # a dqn checkpoint (or its run folder), e.g. checkpoints/dqn_semantic.pt
 seed: ${seeds.distill}       # seeds the single env whose episode stream gives the dataset (not seed + i per episode),

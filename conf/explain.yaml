@@ -1,4 +1,4 @@
-# python -m abn_torchrl.explain [runs=semantic] [preset=quick|paper]: how faithful each saliency
+# python -m abn_torchrl.explain [runs=semantic] [preset=quick|paper|clutter]: how faithful each saliency
 # method is to the frozen DQN's decisions (deletion / insertion, intervals, sanity check).
 defaults:
   - seeds: default           # every stage's episode seeds (conf/seeds)

@@ -11,7 +11,7 @@ defaults:
   - homes: default           # Table I's seen homes (conf/homes)
   - segnet: quick            # the SegNet trained when real_proxy.segnet is null
   - _self_
-  - preset: quick            # quick (make run, <= 15 min) | paper (full budget)
+  - preset: quick            # quick (make run, <= 15 min) | paper (full budget) | clutter (the clutter agents' recipe)
 
 seed: ${seeds.train}         # training episode seeds (see train_dqn.yaml)
 eval_seed: ${seeds.periodic_eval}  # the training run's periodic evaluation episodes

@@ -5,7 +5,7 @@ defaults:
   - model: qnet
   - train: dqn
   - _self_
-  - preset: null             # preset=quick | paper (conf/preset/)
+  - preset: null             # preset=quick | paper | clutter (conf/preset/)
 
 seed: ${seeds.train}         # training episodes use env seeds seed, seed+1, ... (one per worker)
 eval_seed: ${seeds.periodic_eval}  # held-out evaluation episodes use eval_seed + i

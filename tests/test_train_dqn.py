@@ -7,14 +7,15 @@ from pathlib import Path
 import pytest
 import torch
 import yaml
+from omegaconf import OmegaConf
 
-from abn_torchrl.agents import load_dqn, load_dqn_network
+from abn_torchrl.agents import load_dqn, load_dqn_network, stored_config
 from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
-from abn_torchrl.train_dqn import Learner, train, unpack_images, validate
+from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, train, unpack_images, validate
 
 TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
@@ -240,6 +241,16 @@ def test_the_final_selection_needs_episodes_below_the_navigation_seeds(compose_c
     with pytest.raises(ConfigError, match=r"up to 2100050, into seeds\.navigation \(2000000\)"):
         check_config(compose_config("train_dqn", [*selecting, "eval_seed=1600000"]), validate)
     check_config(compose_config("train_dqn", ["eval_seed=1600000"]), validate)  # no selection: its 10 episodes fit
+
+
+def test_the_clutter_preset_is_the_recipe_of_the_committed_clutter_agent(compose_config):
+    stored = stored_config(load_checkpoint("checkpoints/dqn_semantic_seed2.pt", "dqn"))  # v16 in docs/dqn.md
+    cfg = compose_config("train_dqn", ["preset=clutter"])
+    check_config(cfg, validate)
+    composed = OmegaConf.to_container(cfg, resolve=True)
+    for key in TRAINING_KEYS:
+        assert composed[key] == OmegaConf.to_container(stored)[key], key
+    assert cfg.train.lr == 2.5e-4 and cfg.train.eval_episodes == 20  # the paper preset's, under the recipe
 
 
 def test_ray_collector_actors_must_fit_a_local_ray(compose_config):

@@ -100,13 +100,59 @@ class ExplainedQNetwork(nn.Module):
         self.dqn, self.branch, self.variant = dqn, branch, variant
 
     def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> tuple[torch.Tensor, ...]:
-        features = self.dqn.features(image, subgoal)
-        q_values = self.dqn.q_values(features)
-        action = q_values.argmax(-1)
-        logits, action_maps = self.branch(features)
+        q_values, (logits, action_maps) = self.heads(self.dqn.features(image, subgoal))
+        chosen, action = q_values.max(-1)  # the first maximum, as argmax
         raw = attention_map(action_maps, self.variant, action)
-        chosen = q_values.gather(-1, action[..., None])
-        return q_values, action, chosen, logits, logits.softmax(-1), raw, upsample(raw, image.shape[-1])
+        return q_values, action, chosen[..., None], logits, logits.softmax(-1), raw, upsample(raw, image.shape[-1])
+
+    def heads(self, features: torch.Tensor) -> tuple[torch.Tensor, tuple[torch.Tensor, torch.Tensor]]:
+        """The Q-values and the branch's (logits, action maps) on the DQN's feature map."""
+        return self.dqn.q_values(features), self.branch(features)
+
+
+class SharedConvExplainedQNetwork(ExplainedQNetwork):
+    """:class:`ExplainedQNetwork` whose Q head and branch run their first convolutions as one: both read the
+    feature map with the same kernel and are each followed by a ReLU, so stacking their filters gives the
+    same outputs in one call (at batch 1 a convolution's cost is mostly per call). It holds a snapshot of
+    both convolutions' weights and shares the rest of the DQN."""
+
+    def __init__(self, dqn: NavQNetwork, branch: AttentionBranch, variant: str = "mean") -> None:
+        super().__init__(dqn, branch, variant)
+        if not shares_first_conv(dqn, branch):
+            raise ValueError("the Q head and the branch must start with the same convolution, each then a ReLU")
+        head_conv, branch_conv = dqn.head[0], branch.layers[0]
+        self.split = (head_conv.out_channels, branch_conv.out_channels)
+        self.first_conv = nn.Conv2d(
+            head_conv.in_channels, sum(self.split), head_conv.kernel_size, head_conv.stride, head_conv.padding,
+            head_conv.dilation, padding_mode=head_conv.padding_mode,
+        )  # fmt: skip
+        with torch.no_grad():
+            self.first_conv.weight.copy_(torch.cat([head_conv.weight, branch_conv.weight]))
+            self.first_conv.bias.copy_(torch.cat([head_conv.bias, branch_conv.bias]))
+        self.first_conv.requires_grad_(False)
+        self.head_rest, self.branch_rest = dqn.head[2:], branch.layers[2:]
+
+    def heads(self, features: torch.Tensor) -> tuple[torch.Tensor, tuple[torch.Tensor, torch.Tensor]]:
+        batch = features.shape[:-3]
+        hidden = F.relu(self.first_conv(features.reshape(-1, *features.shape[-3:])))
+        head_hidden, branch_hidden = hidden.split(self.split, dim=-3)
+        action_maps = self.branch_rest(branch_hidden)
+        logits = action_maps.mean(dim=(-2, -1))  # the branch's global average pooling
+        q_values = self.head_rest(head_hidden).reshape(*batch, -1)
+        return q_values, (logits.reshape(*batch, -1), action_maps.reshape(*batch, *action_maps.shape[-3:]))
+
+
+def shares_first_conv(dqn: NavQNetwork, branch: AttentionBranch) -> bool:
+    """Whether the Q head and the (batch-norm-free) branch start with convolutions of one shape on the
+    same input, each followed by a ReLU."""
+    head, layers = dqn.head, branch.layers
+    if len(layers) < 3 or not all(isinstance(m, nn.Conv2d) for m in (head[0], layers[0])):
+        return False
+    if not all(isinstance(m, nn.ReLU) for m in (head[1], layers[1])):
+        return False
+    shape = ("in_channels", "kernel_size", "stride", "padding", "dilation", "groups", "padding_mode")
+    same_shape = all(getattr(head[0], key) == getattr(layers[0], key) for key in shape)
+    return same_shape and head[0].bias is not None and layers[0].bias is not None
 
 
 EXPLAINED_OUT_KEYS = [
@@ -118,9 +164,10 @@ EXPLAINED_OUT_KEYS = [
 def make_explained_policy(dqn: NavQNetwork, branch: AttentionBranch, variant: str = "mean") -> TensorDictModule:
     """A TensorDictModule (``image``, ``subgoal_features`` -> :data:`EXPLAINED_OUT_KEYS`), in eval
     mode, usable as the policy of ``env.rollout`` and torchrl collectors. It runs the branch
-    :meth:`~AttentionBranch.fused`, so it holds a snapshot of the branch's weights: build it again
-    after training the branch further."""
-    module = TensorDictModule(
-        ExplainedQNetwork(dqn, branch.fused(), variant), in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=EXPLAINED_OUT_KEYS
-    )
+    :meth:`~AttentionBranch.fused`, with its first convolution stacked onto the Q head's where their
+    shapes allow (:class:`SharedConvExplainedQNetwork`), so it holds a snapshot of the branch's weights
+    and of the head's first convolution: build it again after training either further."""
+    fused = branch.fused()
+    network = (SharedConvExplainedQNetwork if shares_first_conv(dqn, fused) else ExplainedQNetwork)(dqn, fused, variant)
+    module = TensorDictModule(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=EXPLAINED_OUT_KEYS)
     return module.eval()

@@ -9,6 +9,7 @@ from torchrl.collectors import Collector
 
 from abn_torchrl.envs import make_env
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, attention_map, make_explained_policy
+from abn_torchrl.modules.attention_branch import SharedConvExplainedQNetwork
 
 ENV = {"input": "semantic", "layout": ["living_room"], "image_size": 32, "max_steps": 30}
 
@@ -70,6 +71,34 @@ def test_the_explained_policy_gives_the_maps_of_the_unfused_branch(parts):
     torch.testing.assert_close(expected[6], reference)  # the matrix upsampling is F.interpolate's bilinear
     assert sum(isinstance(m, torch.nn.BatchNorm2d) for m in branch.fused().modules()) == 0
     assert sum(isinstance(m, torch.nn.BatchNorm2d) for m in branch.modules()) == 2  # the original is untouched
+
+
+@pytest.mark.parametrize("batch", [1, 64])
+def test_the_policy_stacks_the_heads_first_convolutions_and_gives_the_same_outputs(parts, batch):
+    dqn, branch = parts
+    policy = make_explained_policy(dqn, branch, variant="action")
+    assert isinstance(policy.module, SharedConvExplainedQNetwork)
+    assert policy.module.first_conv.out_channels == dqn.head[0].out_channels + branch.layers[0].out_channels
+    image, subgoal = torch.rand(batch, 3, 32, 32), torch.rand(batch, 2) * 2 - 1
+    out = policy(TensorDict({"image": image, "subgoal_features": subgoal}, [batch]))
+    with torch.no_grad():
+        expected = ExplainedQNetwork(dqn, branch.fused(), "action")(image, subgoal)
+    assert torch.equal(out["action"], expected[1])
+    for key, index in {"action_value": 0, "chosen_action_value": 2, "attention_logits": 3, "attention_map": 6}.items():
+        torch.testing.assert_close(out[key], expected[index])
+
+
+def test_a_branch_without_the_heads_first_convolution_keeps_its_own(parts):
+    dqn, _ = parts
+    branch = AttentionBranch(dqn.feature_channels, hidden=()).eval()  # a 1x1 convolution first: not the head's 3x3
+    policy = make_explained_policy(dqn, branch)
+    assert type(policy.module) is ExplainedQNetwork
+    image, subgoal = torch.rand(8, 3, 32, 32), torch.rand(8, 2)
+    with torch.no_grad():
+        assert torch.equal(policy(TensorDict({"image": image, "subgoal_features": subgoal}, [8]))["action"],
+                           dqn(image, subgoal).argmax(-1))  # fmt: skip
+    with pytest.raises(ValueError, match="same convolution"):
+        SharedConvExplainedQNetwork(dqn, branch.fused())
 
 
 def test_explained_policy_runs_in_rollouts_and_collectors(parts):
