@@ -1,11 +1,23 @@
-"""Shared fixtures: composing the Hydra configs of the apps as a user would."""
+"""Shared fixtures: composing the Hydra configs of the apps as a user would.
+
+Every test process, and every process a test starts, runs torch on one thread: pytest-xdist already
+gives each core a process, and two threads per process on two cores made every small tensor operation
+wait for the other process's thread (one test: 42 s with two threads, 2.5 s with one, the machine busy).
+"""
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")  # before torch is imported here or in a child process
+
 import pytest
+import torch
 from hydra import compose, initialize_config_dir
 
 from abn_torchrl.config import CONF_DIR
+
+torch.set_num_threads(int(os.environ["OMP_NUM_THREADS"]))
 
 
 @pytest.fixture

@@ -9,7 +9,6 @@ import subprocess
 import sys
 
 import pytest
-import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
@@ -42,7 +41,6 @@ def evaluate(*args: str) -> subprocess.CompletedProcess:
 @pytest.fixture(scope="module")
 def tiny_segnet(tmp_path_factory):
     """A real, tiny SegNet checkpoint for the tiny agent's 16 px images."""
-    torch.set_num_threads(1)
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose(config_name="train_segnet", overrides=TINY_SEGNET)
     run_dir = tmp_path_factory.mktemp("tiny_segnet")

@@ -34,7 +34,6 @@ TINY_APP = ["env.layout=[living_room]", "env.image_size=16", "env.planner_min_it
 
 @pytest.fixture(scope="module")
 def views():
-    torch.set_num_threads(1)  # a 2-thread conv on a busy 2-CPU machine runs far slower than one thread
     return render_views(SMALL, 32, seed=4_000_000, frame_stride=2, yaw_jitter_deg=20.0)
 
 
