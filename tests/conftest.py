@@ -20,6 +20,12 @@ from abn_torchrl.config import CONF_DIR
 torch.set_num_threads(int(os.environ["OMP_NUM_THREADS"]))
 
 
+def pytest_collection_modifyitems(items):
+    """The tests marked ``slow`` (multi-process, 10-40 s each) first, in their files' order: pytest-xdist's
+    workers then share them out early instead of one worker ending the run on a long test."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 @pytest.fixture
 def compose_config():
     """``compose_config("train_dqn", ["train.frames=300", ...])`` -> the composed DictConfig."""

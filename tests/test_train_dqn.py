@@ -269,6 +269,7 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
                                       "goal": [4.0, 2.5]}))  # fmt: skip
     overrides = [
         f"env.layout=[{layout}]", "env.clutter.max_count=0", "env.image_size=16", "env.max_steps=40",
+        "env.planner_min_iterations=100",  # an empty room: RRT*'s refinement took a quarter of the test
         "model.channels=[8,16,16]",
         # in-process: at 8 updates per 32 frames this toy's greedy policy changes from batch to batch, and
         # multiasync's workers act one batch behind (measured: agreement 0.5 with the current weights, 0.94-1.0
