@@ -8,8 +8,14 @@ from tensordict import TensorDict
 from torchrl.collectors import Collector
 
 from abn_torchrl.envs import make_env
-from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, attention_map, make_explained_policy
-from abn_torchrl.modules.attention_branch import SharedConvExplainedQNetwork
+from abn_torchrl.modules import (
+    AttentionBranch,
+    ExplainedQNetwork,
+    NavQNetwork,
+    SharedConvExplainedQNetwork,
+    attention_map,
+    make_explained_policy,
+)
 
 ENV = {"input": "semantic", "layout": ["living_room"], "image_size": 32, "max_steps": 30}
 
