@@ -23,6 +23,7 @@ from abn_torchrl.evaluate import (
     evaluate_policy,
     validate,
 )
+from abn_torchrl.evaluate import main as evaluate_main
 from abn_torchrl.train_segnet import SegNetJob
 from abn_torchrl.train_segnet import run as train_segnet_run
 
@@ -160,9 +161,12 @@ def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env(
                                   "max_steps": 7}  # fmt: skip
 
 
-def test_a_missing_checkpoint_is_one_clear_error(tmp_path):
-    result = evaluate(f"checkpoint={tmp_path / 'nothing.pt'}", f"hydra.run.dir={tmp_path}")
-    assert result.returncode != 0 and "does not exist" in result.stderr and "Traceback" not in result.stderr
+def test_a_missing_checkpoint_is_one_clear_error(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["evaluate", f"checkpoint={tmp_path / 'nothing.pt'}", f"hydra.run.dir={tmp_path}"])
+    with pytest.raises(SystemExit) as stopped:  # in-process: the command line's exit, without a 5 s start-up
+        evaluate_main()
+    message = str(stopped.value.code)
+    assert "does not exist" in message and "\n" not in message and not (tmp_path / "navigation.json").exists()
 
 
 def test_a_runs_best_and_last_checkpoints_get_different_names(tmp_path):

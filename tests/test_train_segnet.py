@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 
 import pytest
@@ -24,6 +23,7 @@ from abn_torchrl.train_segnet import (
     score,
     train_segnet,
 )
+from abn_torchrl.train_segnet import main as train_segnet_main
 from abn_torchrl.train_segnet import validate as validate_segnet
 
 SMALL = {"layout": ["living_room"], "image_size": 32, "planner_min_iterations": 200, "appearance": "real"}
@@ -117,8 +117,10 @@ def test_bad_config_values_are_refused_naming_the_key(compose_config, override, 
         check_config(compose_config("train_segnet", [override]), validate_segnet)
 
 
-def test_a_bad_value_on_the_command_line_is_one_line_not_a_traceback(tmp_path):
-    command = [sys.executable, "-m", "abn_torchrl.train_segnet", "segnet.lr=-1", f"hydra.run.dir={tmp_path}"]
-    result = subprocess.run(command, capture_output=True, text=True, timeout=120)
-    assert result.returncode != 0 and "segnet.lr must be positive" in result.stderr
-    assert "Traceback" not in result.stderr and not (tmp_path / "segnet.json").exists()
+def test_a_bad_value_on_the_command_line_is_one_line_not_a_traceback(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["train_segnet", "segnet.lr=-1", f"hydra.run.dir={tmp_path}"])
+    with pytest.raises(SystemExit) as stopped:  # in-process: the command line's exit, without a 5 s start-up
+        train_segnet_main()
+    message = str(stopped.value.code)
+    assert "segnet.lr must be positive" in message and "\n" not in message
+    assert not (tmp_path / "segnet.json").exists()
