@@ -40,17 +40,6 @@ def interleaved_median_ms(fns: dict, repeats: int) -> dict[str, float]:
     return {name: statistics.median(t) * 1e3 for name, t in times.items()}
 
 
-def median_ms(fn, repeats: int) -> float:
-    for _ in range(5):
-        fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times) * 1e3
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--dqn", default=None)
@@ -102,7 +91,7 @@ def main() -> None:
         for batch in (1, 64):
             images, subgoals = torch.rand(batch, channels, size, size), torch.rand(batch, scalars)
             repeats = max(3, args.repeats // (20 if name in SLOW else 1))
-            t = median_ms(lambda i=images, s=subgoals, m=method: m(i, s), repeats)
+            t = interleaved_median_ms({name: lambda i=images, s=subgoals, m=method: m(i, s)}, repeats)[name]
             cells += [f"{t:.3f}", f"{t / plain_ms[batch]:.1f}"]
         print(f"| {name} | " + " | ".join(cells) + " |")
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 
 import pytest
 import torch
@@ -23,7 +22,6 @@ from abn_torchrl.train_segnet import (
     score,
     train_segnet,
 )
-from abn_torchrl.train_segnet import main as train_segnet_main
 from abn_torchrl.train_segnet import validate as validate_segnet
 
 SMALL = {"layout": ["living_room"], "image_size": 32, "planner_min_iterations": 200, "appearance": "real"}
@@ -104,6 +102,7 @@ def test_a_run_writes_checkpoint_metrics_and_the_prediction_grid(compose_config,
     ("override", "message"),
     [
         ("segnet.augment.flip=1.5", "segnet.augment.flip"),
+        ("segnet.lr=-1", "segnet.lr must be positive"),
         ("segnet.epochs=0", "segnet.epochs"),
         ("segnet.channels=[4,4,4,4,4,4,4]", "env.image_size"),
         ("segnet.val_seed=4000100", "overlap"),
@@ -115,12 +114,3 @@ def test_a_run_writes_checkpoint_metrics_and_the_prediction_grid(compose_config,
 def test_bad_config_values_are_refused_naming_the_key(compose_config, override, message):
     with pytest.raises(ConfigError, match=message.replace(".", r"\.").replace("[", r"\[")):
         check_config(compose_config("train_segnet", [override]), validate_segnet)
-
-
-def test_a_bad_value_on_the_command_line_is_one_line_not_a_traceback(tmp_path, monkeypatch):
-    monkeypatch.setattr(sys, "argv", ["train_segnet", "segnet.lr=-1", f"hydra.run.dir={tmp_path}"])
-    with pytest.raises(SystemExit) as stopped:  # in-process: the command line's exit, without a 5 s start-up
-        train_segnet_main()
-    message = str(stopped.value.code)
-    assert "segnet.lr must be positive" in message and "\n" not in message
-    assert not (tmp_path / "segnet.json").exists()

@@ -143,8 +143,8 @@ class SharedConvExplainedQNetwork(ExplainedQNetwork):
 
 
 def shares_first_conv(dqn: NavQNetwork, branch: AttentionBranch) -> bool:
-    """Whether the Q head and the (batch-norm-free) branch start with convolutions of one shape on the
-    same input, each followed by a ReLU."""
+    """Whether the Q head and the (batch-norm-free) branch start with ungrouped convolutions of one shape on
+    the same input, each with a bias and followed by a ReLU."""
     head, layers = dqn.head, branch.layers
     if len(layers) < 3 or not all(isinstance(m, nn.Conv2d) for m in (head[0], layers[0])):
         return False
@@ -152,7 +152,8 @@ def shares_first_conv(dqn: NavQNetwork, branch: AttentionBranch) -> bool:
         return False
     shape = ("in_channels", "kernel_size", "stride", "padding", "dilation", "groups", "padding_mode")
     same_shape = all(getattr(head[0], key) == getattr(layers[0], key) for key in shape)
-    return same_shape and head[0].bias is not None and layers[0].bias is not None
+    ungrouped = head[0].groups == 1  # stacked output channels of a grouped convolution would read other inputs
+    return same_shape and ungrouped and head[0].bias is not None and layers[0].bias is not None
 
 
 EXPLAINED_OUT_KEYS = [
