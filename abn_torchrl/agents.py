@@ -12,7 +12,7 @@ from torchrl.objectives import DQNLoss
 
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state
 from abn_torchrl.config import ConfigError
-from abn_torchrl.envs.factory import action_history, frame_stack, split_env_config
+from abn_torchrl.envs.factory import frame_stack, split_env_config, subgoal_scalars
 from abn_torchrl.envs.real_proxy import require_held_out_look
 from abn_torchrl.modules import AttentionBranch, NavQNetwork, SegNet, make_q_actor
 from abn_torchrl.transforms import INPUT_CHANNELS
@@ -35,7 +35,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
         subgoal_channels=cfg.model.subgoal_channels,
         hidden=cfg.model.hidden,
         image_size=env_config.image_size,
-        subgoal_scalars=2 + 3 * action_history(transform),
+        subgoal_scalars=subgoal_scalars(env_config, transform),
     )
 
 

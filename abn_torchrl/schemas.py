@@ -453,6 +453,8 @@ class EnvSchema:
     plan_on_nominal_layout: bool = MISSING
     clutter: ClutterSchema = MISSING
     subgoal_track_radius: float = MISSING
+    obstacle_memory: int = MISSING
+    obstacle_memory_range: float = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.envs.factory import split_env_config

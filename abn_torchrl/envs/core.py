@@ -12,6 +12,7 @@ import numpy as np
 from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer
 from abn_torchrl.envs.episodes import Episode, EpisodeError, EpisodeSampler, World
 from abn_torchrl.envs.geodesic import GeodesicDistance
+from abn_torchrl.envs.obstacle_memory import ObstacleMemory
 from abn_torchrl.envs.progress import PathProgress
 from abn_torchrl.planning import PlannerConfig
 from abn_torchrl.scene.appearance import get_appearance
@@ -58,6 +59,9 @@ class HomeNavConfig:
     ``subgoal_track_radius``: if positive, a sub-goal also counts as passed once the robot, within this
     distance of the path, has driven past it along the path (``PathProgress``); 0 (the default) turns
     that off: sub-goals are passed within ``subgoal_radius`` plus their reach (docs/env.md).
+    ``obstacle_memory``: if positive, the output also holds ``obstacle_scan``, this many bearing bins of
+    what the camera's earlier views of the episode hit within ``obstacle_memory_range`` m
+    (:class:`~abn_torchrl.envs.obstacle_memory.ObstacleMemory`); 0 (the default) turns it off.
     """
 
     layout: tuple[str, ...] = ("living_room",)
@@ -87,6 +91,8 @@ class HomeNavConfig:
     plan_on_nominal_layout: bool = False
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
     subgoal_track_radius: float = 0.0
+    obstacle_memory: int = 0
+    obstacle_memory_range: float = 2.0
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
@@ -120,6 +126,13 @@ class HomeNavConfig:
                 raise ValueError(f"{name} must be a number, got {getattr(self, name)!r}")
         if not (_is_number(self.swap_prob) and 0 <= self.swap_prob <= 1):
             raise ValueError(f"swap_prob must be in [0, 1], got {self.swap_prob}")
+        bins = self.obstacle_memory
+        if isinstance(bins, bool) or not isinstance(bins, int) or bins < 0:
+            raise ValueError(f"obstacle_memory must be a number of bearing bins >= 0 (0: off), got {bins!r}")
+        if bins and not self.sensors:
+            raise ValueError("obstacle_memory: the memory holds what the camera saw, so it needs a camera (not blind)")
+        if not (_is_number(self.obstacle_memory_range) and self.obstacle_memory_range > 0):
+            raise ValueError(f"obstacle_memory_range must be positive, got {self.obstacle_memory_range!r}")
         if not isinstance(self.plan_on_nominal_layout, bool):
             raise ValueError(f"plan_on_nominal_layout must be true or false, got {self.plan_on_nominal_layout!r}")
 
@@ -182,8 +195,9 @@ class HomeNavCore:
     the rendered observation, as numpy arrays. ``HomeNavEnv`` and ``HomeNavGymEnv`` adapt it.
 
     :meth:`reset` and :meth:`step` return fresh arrays keyed like the TorchRL env's output: the
-    requested sensors, ``subgoal`` (2,), ``pose`` (3,), ``goal_distance`` (1,) and ``reward`` (1,)
-    float32, and ``collision``, ``success``, ``terminated``, ``truncated``, ``done`` bool (1,).
+    requested sensors, ``obstacle_scan`` (bins,) with ``obstacle_memory``, ``subgoal`` (2,), ``pose`` (3,),
+    ``goal_distance`` (1,) and ``reward`` (1,) float32, and ``collision``,
+    ``success``, ``terminated``, ``truncated``, ``done`` bool (1,).
 
     Args:
         config: the options.
@@ -201,6 +215,10 @@ class HomeNavCore:
             cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner, clutter
         )
         self.renderer = HomeRenderer(cfg.camera, get_appearance(cfg.appearance))
+        self.memory = (
+            ObstacleMemory(cfg.obstacle_memory, cfg.obstacle_memory_range, max_height=cfg.robot_height)
+            if cfg.obstacle_memory else None
+        )  # fmt: skip
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]
         self._pose = np.zeros(3)
@@ -272,6 +290,8 @@ class HomeNavCore:
             clutter = self._world.layout.clutter
             values = self.sampler.clutter.true_clearance(home, clutter) if clutter else home.values
             self._geodesic = GeodesicDistance.from_clearance(values, home.xs, home.ys, cfg.robot_radius)
+        if self.memory is not None:
+            self.memory.reset(self._world.layout.size)
         self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)
@@ -348,6 +368,9 @@ class HomeNavCore:
         """The rendered sensors plus the scalars, which are views of two small arrays (one float32,
         one bool) to keep steps cheap."""
         out = self.renderer.render(tuple(self._pose), self.config.sensors, self._noise_rng)
+        if self.memory is not None:  # the earlier views only: the current one is in the image
+            out["obstacle_scan"] = self.memory.scan(tuple(self._pose))
+            self.memory.add(self.renderer.world_points())
         goal_distance = math.dist(self._pose[:2], self.episode.goal)
         values = np.array([*self.subgoal(), *self._pose, goal_distance, reward], dtype=np.float32)
         flags = np.array([collision, success, terminated, truncated, terminated or truncated])

@@ -69,6 +69,11 @@ def action_history(transform: Mapping[str, Any]) -> int:
     return int(transform.get("previous_action", False))
 
 
+def subgoal_scalars(config: HomeNavConfig, transform: Mapping[str, Any]) -> int:
+    """Length of the network's sub-goal vector: angle and distance, the past actions' one-hots, the obstacle scan."""
+    return 2 + 3 * action_history(transform) + config.obstacle_memory
+
+
 def frame_stack(transform: Mapping[str, Any]) -> int:
     """How many frames the network image stacks, from the ``env.frame_stack`` option (1: the current one)."""
     return int(transform.get("frame_stack", 1))
@@ -94,10 +99,10 @@ def make_env(
             steps.append(SegNetSegmentation(segnet))
         steps.append(SegmentationToImage(transform.get("semantic_encoding", "onehot")))
     history = action_history(transform)
-    previous = "previous_action" if history else None
-    if previous:
-        steps.append(PreviousAction(out_key=previous, history=history))
-    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), previous_action_key=previous))
+    if history:
+        steps.append(PreviousAction(out_key="previous_action", history=history))
+    appended = ["previous_action"] * bool(history) + ["obstacle_scan"] * bool(config.obstacle_memory)
+    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), append_keys=appended))
     max_depth = transform.get("max_depth", 5.0)
     frames = frame_stack(transform)
     image_key = "frame" if frames > 1 else "image"

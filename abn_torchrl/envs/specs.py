@@ -36,6 +36,7 @@ def observation_fields(config: HomeNavConfig, layouts: Sequence[Layout]) -> dict
     flag = Field((1,), np.bool_, 0, 1)
     return {
         **{name: cameras[name] for name in config.sensors},
+        **({"obstacle_scan": Field((config.obstacle_memory,), np.float32, 0.0, 1.0)} if config.obstacle_memory else {}),
         "subgoal": Field((2,), np.float32, (-math.pi, 0.0), (math.pi, diagonal)),  # angle, positive left; distance
         "pose": Field((3,), np.float32, (0.0, 0.0, -math.pi), (size_x, size_y, math.pi)),  # x, y, yaw
         "collision": flag,

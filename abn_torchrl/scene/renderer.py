@@ -205,6 +205,14 @@ class HomeRenderer:
         position = self._take_picture(pose).get_picture("PositionSegmentation")
         return position[..., 3].astype(np.int64), np.clip(position[..., 2] * -1e-3, 0.0, self.camera_config.far)
 
+    def world_points(self) -> np.ndarray:
+        """World-frame xyz (N, 3) in metres of the pixels of the last picture (``render`` or ``entity_view``
+        took it) that hit a surface."""
+        local = self.camera.get_picture("PositionSegmentation")[..., :3].reshape(-1, 3)
+        local = local[local[:, 2] != 0] * 1e-3
+        model = self.camera.get_model_matrix()
+        return local @ model[:3, :3].T + model[:3, 3]
+
     def _take_picture(self, pose: tuple[float, float, float]) -> sapien.render.RenderCameraComponent:
         if self.layout is None:
             raise RuntimeError("call load(layout) before render()")

@@ -11,8 +11,8 @@ from torchrl.envs.transforms import Transform
 class PreviousAction(Transform):
     """Write ``out_key``: the one-hots of the ``history`` actions that led to this observation, newest
     first (zeros where the episode is younger), float32 (..., history * n_actions).
-    :class:`~abn_torchrl.transforms.SubgoalEncoding` appends it to the sub-goal vector when given
-    ``previous_action_key``.
+    :class:`~abn_torchrl.transforms.SubgoalEncoding` appends it to the sub-goal vector when ``out_key`` is
+    among its ``append_keys``.
 
     A greedy one-frame agent in front of an obstacle can alternate left and right turns forever (the
     two views ask for opposite turns); knowing its last action lets it keep turning one way, and a

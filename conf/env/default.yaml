@@ -53,3 +53,6 @@ clutter:                     # unmapped obstacles added after planning: on no ma
   max_tries: 30              # clutter draws per planned episode before start and goal are redrawn
 subgoal_track_radius: 0.0    # > 0: a sub-goal also counts as passed once the robot, within this of the path, has driven
                              # past it along the path (0: off, see docs/env.md "Sub-goal tracking")
+obstacle_memory: 0           # > 0: this many bearing bins of what the camera's earlier views hit (a remembered range scan,
+                             # docs/env.md "Obstacle memory") join the sub-goal vector; 0: off (the paper's agent)
+obstacle_memory_range: 2.0   # metres: the farthest remembered obstacle that counts
