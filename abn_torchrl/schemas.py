@@ -106,6 +106,9 @@ class TrainConfig:
     gamma: float = MISSING
     n_steps: int = MISSING
     double_dqn: bool = MISSING
+    prioritized_replay: bool = MISSING
+    priority_alpha: float = MISSING
+    priority_beta: float = MISSING
     loss: str = MISSING
     target_update: str = MISSING
     target_update_interval: int = MISSING
@@ -137,6 +140,9 @@ class TrainConfig:
             raise ValueError(f"train.max_minutes must be positive or null, got {self.max_minutes!r}")
         if not 0 < self.gamma < 1:
             raise ValueError(f"train.gamma must be in (0, 1), got {self.gamma!r}")
+        for name in ("priority_alpha", "priority_beta"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ValueError(f"train.{name} must be in [0, 1], got {getattr(self, name)!r}")
         if self.buffer_size < self.batch_size:
             raise ValueError(f"train.buffer_size ({self.buffer_size}) must be at least train.batch_size "
                              f"({self.batch_size})")  # fmt: skip

@@ -39,6 +39,7 @@ from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.data import ProportionalSampler
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
@@ -184,7 +185,10 @@ class Learner:
         else:
             self.target = SoftUpdate(self.loss, tau=t.soft_update_tau)
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
-        self.buffer = TensorDictReplayBuffer(storage=LazyTensorStorage(t.buffer_size), batch_size=t.batch_size)
+        storage = LazyTensorStorage(t.buffer_size)
+        self.prioritized = t.prioritized_replay
+        sampler = ProportionalSampler(t.buffer_size, t.priority_alpha, t.priority_beta) if self.prioritized else None
+        self.buffer = TensorDictReplayBuffer(storage=storage, sampler=sampler, batch_size=t.batch_size)
         self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
         self.grad_clip = t.grad_clip
         self.compact = t.replay_images == "uint8"
@@ -202,12 +206,15 @@ class Learner:
         """``steps`` optimiser steps on replayed batches, each followed by the target update; the last loss."""
         for _ in range(steps):
             batch = self.buffer.sample()
-            loss_td = self.loss(unpack_images(batch) if self.compact else batch)
+            batch = unpack_images(batch) if self.compact else batch
+            loss_td = self.loss(batch)
             self.optimizer.zero_grad()
             loss_td["loss"].backward()
             torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.grad_clip)
             self.optimizer.step()
             self.target.step()
+            if self.prioritized:  # DQNLoss wrote the batch's squared TD errors
+                self.buffer.update_priority(batch["index"], batch["td_error"])
         return loss_td["loss"].item()
 
     def state_dict(self) -> dict:

@@ -1,5 +1,6 @@
 """Env throughput, side by side in one run: raw SAPIEN render rate (the ceiling), HomeNavEnv steps/s
-with the semantic sensor, and torchrl collection frames/s with 1 and 2 worker processes.
+with the semantic sensor, without and with the obstacle memory (``env.obstacle_memory``), and torchrl
+collection frames/s with 1 and 2 worker processes.
 
     python benchmarks/env_throughput.py [--frames 3000] [--repeats 5] [--out docs/performance.md]
 
@@ -22,6 +23,7 @@ from torchrl.envs.utils import RandomPolicy
 from abn_torchrl.envs import HomeNavEnv, make_env
 
 ENV_CFG = {"input": "semantic", "layout": ["living_room"], "image_size": 64}
+MEMORY_BINS = 24
 
 
 def render_rate(env: HomeNavEnv, poses: list[tuple[float, float, float]]) -> float:
@@ -87,18 +89,22 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
 
-    env = HomeNavEnv(**{k: v for k, v in ENV_CFG.items() if k != "input"}, sensors=("semantic",), seed=0)
+    options = {k: v for k, v in ENV_CFG.items() if k != "input"}
+    env = HomeNavEnv(**options, sensors=("semantic",), seed=0)
+    with_memory = HomeNavEnv(**options, sensors=("semantic",), obstacle_memory=MEMORY_BINS, seed=0)
     rng = np.random.default_rng(0)
-    env_rate(env, 200, rng)  # warm-up: first render of the scene
-    render, steps = [], []
-    for _ in range(args.repeats):
+    for warm in (env, with_memory):
+        env_rate(warm, 200, rng)  # warm-up: first render of the scene
+    render, steps, memory_steps = [], [], []
+    for _ in range(args.repeats):  # in turns, so that both see the same machine load
         rate, poses = env_rate(env, args.frames, rng)
         steps.append(rate)
         render.append(render_rate(env, poses))
+        memory_steps.append(env_rate(with_memory, args.frames, rng)[0])
     one = [collector_rate(1, args.frames) for _ in range(args.repeats)]
     two = [collector_rate(2, args.frames) for _ in range(args.repeats)]
 
-    runs = {"render": render, "env": steps, "c1": one, "c2": two}
+    runs = {"render": render, "env": steps, "memory": memory_steps, "c1": one, "c2": two}
     med = {name: statistics.median(v) for name, v in runs.items()}
     listed = {name: ", ".join(f"{v:.0f}" for v in values) for name, values in runs.items()}
     table = "\n".join(
@@ -110,10 +116,12 @@ def main() -> None:
             "|---|---:|---|",
             f"| raw SAPIEN render, same camera and poses | {med['render']:.0f} | {listed['render']} |",
             f"| `HomeNavEnv.step` (semantic) | {med['env']:.0f} | {listed['env']} |",
+            f"| `HomeNavEnv.step` (semantic, memory {MEMORY_BINS} bins) | {med['memory']:.0f} | {listed['memory']} |",
             f"| torchrl `Collector`, 1 process | {med['c1']:.0f} | {listed['c1']} |",
             f"| torchrl `MultiSyncCollector`, 2 workers | {med['c2']:.0f} | {listed['c2']} |",
             "",
             f"- env steps/s / raw render rate: **{med['env'] / med['render']:.2f}** (target >= 0.8)",
+            f"- env steps/s with the obstacle memory / without: **{med['memory'] / med['env']:.2f}**",
             f"- 2 workers / 1 process: **{med['c2'] / med['c1']:.2f}** (target >= 1.7)",
         ]
     )

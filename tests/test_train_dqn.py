@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 import yaml
@@ -209,6 +210,29 @@ def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compos
     assert learner.update(1) > 0
 
 
+def test_prioritized_replay_draws_transitions_in_proportion_to_their_td_error(compose_config, monkeypatch):
+    torch.manual_seed(0)
+    cfg = compose_config("train_dqn", [*TINY, "train.n_steps=1", "train.prioritized_replay=true",
+                                       "train.priority_alpha=1.0", "train.priority_beta=1.0"])  # fmt: skip
+    rollout = make_env(dict(cfg.env), seed=0).rollout(32, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
+    learner = Learner(cfg)
+    learner.store(rollout.unsqueeze(0))
+    assert learner.buffer.sample()["priority_weight"].unique().numel() == 1  # new transitions: equal priorities
+    replayed, sample = [], learner.buffer.sample
+    monkeypatch.setattr(learner.buffer, "sample", lambda: replayed.append(sample()) or replayed[-1])
+    learner.update(1)
+    monkeypatch.undo()
+    td_error = dict(zip(replayed[0]["index"].tolist(), replayed[0]["td_error"].flatten().tolist(), strict=True))
+    draws = learner.buffer.sample(20000)
+    counts = torch.bincount(draws["index"], minlength=32).float()
+    indices = sorted(td_error)  # alpha 1: P(i) is proportional to the squared TD error the update wrote
+    assert np.corrcoef([td_error[i] for i in indices], counts[indices])[0, 1] > 0.95
+    rare, common = min(indices, key=td_error.get), max(indices, key=td_error.get)
+    weight = {int(i): float(w) for i, w in zip(draws["index"], draws["priority_weight"], strict=True)}
+    assert common in weight and (rare not in weight or weight[rare] > weight[common])  # beta 1: rarer weighs more
+
+
 @pytest.mark.parametrize(
     ("override", "key"),
     [
@@ -228,6 +252,8 @@ def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compos
         ("train.select_top_k=-1", "train.select_top_k"),
         ("train.replay_images=float16", "train.replay_images"),
         ("env.frame_stack=0", "env.frame_stack"),
+        ("train.priority_alpha=1.5", "train.priority_alpha"),
+        ("env.obstacle_memory=-2", "env.obstacle_memory"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):

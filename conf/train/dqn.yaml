@@ -23,6 +23,9 @@ lr: 5.0e-4
 gamma: 0.99
 n_steps: 1                   # n-step returns (torchrl MultiStepTransform per worker stream); 1: one-step TD as the paper
 double_dqn: true
+prioritized_replay: false    # true: replay in proportion to the TD error (Schaul et al. 2016; abn_torchrl.data.ProportionalSampler)
+priority_alpha: 0.3          # exponent of the priority, DQNLoss's squared TD error: 0.3 is the paper's 0.6 on |TD|; 0: uniform
+priority_beta: 0.5           # importance-sampling exponent of the loss weights (1: full correction of the bias)
 loss: smooth_l1              # l2 | smooth_l1 | l1
 target_update: hard          # hard | soft
 target_update_interval: 500  # optimiser steps between hard target copies
