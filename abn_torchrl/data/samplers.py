@@ -18,8 +18,8 @@ class ProportionalSampler(Sampler):
 
     torchrl's ``PrioritizedSampler`` keeps its priorities in a C++ sum tree, and the extension of the
     installed torchrl build does not load against torch 2.13 ("SumSegmentTreeFp32 is not available").
-    A multinomial draw over the whole priority tensor does the same job: 0.05 ms for 64 of 50 000
-    transitions on this machine, against ~50 ms for the DQN update that uses them.
+    A multinomial draw over the whole priority tensor does the same job: drawing 64 of 50 000 transitions
+    and writing their priorities back takes 0.25 ms, against ~50 ms for the DQN update that uses them.
 
     Give the buffer's priorities with ``ReplayBuffer.update_priority(index, priority)``; the priority is
     what the loss writes (``DQNLoss``: the squared TD error, so ``alpha=0.5`` draws in proportion to |TD|).
