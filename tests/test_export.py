@@ -9,7 +9,7 @@ import pytest
 
 from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
-from abn_torchrl.export import main
+from abn_torchrl.export import describe_inputs, main
 
 
 def row(checkpoint: str | None, column: str, successes: int, agent: str = "dqn", input: str = "semantic") -> dict:
@@ -82,3 +82,10 @@ def test_no_row_of_the_agent_or_a_branch_of_another_dqn_is_refused(tiny_distill_
         main(export(copy, tmp_path, mine, branch=distill_run))
     assert "was distilled on" in capsys.readouterr().err
     assert not (tmp_path / "out").exists()  # checked before the first file is written
+
+
+def test_the_card_names_every_memory_the_network_reads():
+    env = {"input": "semantic", "image_size": 64, "camera_fov_deg": 120, "layout": ["living_room"],
+           "previous_action": 4, "obstacle_memory": 24, "obstacle_memory_range": 2.0}  # fmt: skip
+    assert describe_inputs(env) == ("`semantic` (64 px, 120 deg camera, last 4 actions, a 24-bin obstacle memory of "
+                                    "2 m), trained on layouts living_room")  # fmt: skip
