@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v21_memory/checkpoints/best.pt
+- trials=50
+- baselines=[]

@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v21_memory/checkpoints/dqn.pt
+- trials=50
+- baselines=[]
