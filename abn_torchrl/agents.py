@@ -36,15 +36,28 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
         hidden=cfg.model.hidden,
         image_size=env_config.image_size,
         subgoal_scalars=subgoal_scalars(env_config, transform),
+        dueling=cfg.model.dueling,
     )
+
+
+# Options added after checkpoints were written, with the values that keep the behaviour those checkpoints had.
+ADDED_OPTIONS = {
+    "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0},
+    "model": {"dueling": False},
+    "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5},
+}
 
 
 def stored_config(state: dict) -> DictConfig:
     """The training config stored in a ``dqn`` checkpoint, without the options removed since (``env.shader``:
-    the renderer always uses the minimal shader)."""
+    the renderer always uses the minimal shader) and with the options added since (:data:`ADDED_OPTIONS`)."""
     cfg = OmegaConf.create(state.get("config", {}))
     if "env" in cfg:
         cfg.env.pop("shader", None)
+    for group, options in ADDED_OPTIONS.items():
+        if group in cfg:
+            for key, value in options.items():
+                cfg[group].setdefault(key, value)
     return cfg
 
 

@@ -184,6 +184,7 @@ class ModelConfig:
     channels: list[int] = MISSING
     subgoal_channels: int = MISSING
     hidden: int = MISSING
+    dueling: bool = MISSING
 
     def __post_init__(self) -> None:
         _positive(self, "model", "subgoal_channels hidden")

@@ -25,6 +25,20 @@ class SubgoalMaps(nn.Module):
         return torch.sigmoid(self.conv(planes))
 
 
+class DuelingLinear(nn.Module):
+    """The dueling architecture's last layer (Wang et al., 2016): ``Q = V + A - mean(A)`` from a value
+    and an advantage stream on the same hidden vector."""
+
+    def __init__(self, in_features: int, n_actions: int) -> None:
+        super().__init__()
+        self.value = nn.Linear(in_features, 1)
+        self.advantage = nn.Linear(in_features, n_actions)
+
+    def forward(self, hidden: torch.Tensor) -> torch.Tensor:
+        advantage = self.advantage(hidden)
+        return self.value(hidden) + advantage - advantage.mean(-1, keepdim=True)
+
+
 class NavQNetwork(nn.Module):
     """Q(image, sub-goal) for the three navigation actions.
 
@@ -40,6 +54,7 @@ class NavQNetwork(nn.Module):
         hidden: width of the head's fully connected layer.
         image_size: input side, to size the head.
         subgoal_scalars: length of the sub-goal vector (2, or 5 with the previous action appended).
+        dueling: end the head with value and advantage streams (:class:`DuelingLinear`) instead of one layer.
 
     Examples:
         >>> net = NavQNetwork(in_channels=3)
@@ -56,6 +71,7 @@ class NavQNetwork(nn.Module):
         hidden: int = 256,
         image_size: int = 64,
         subgoal_scalars: int = 2,
+        dueling: bool = False,
     ) -> None:
         super().__init__()
         layers, previous = [], in_channels
@@ -74,7 +90,7 @@ class NavQNetwork(nn.Module):
             nn.Flatten(),
             nn.Linear(previous * self.feature_size[0] * self.feature_size[1], hidden),
             nn.ReLU(),
-            nn.Linear(hidden, n_actions),
+            DuelingLinear(hidden, n_actions) if dueling else nn.Linear(hidden, n_actions),
         )
 
     def features(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:

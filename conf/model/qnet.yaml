@@ -6,3 +6,4 @@ defaults:
 channels: [16, 32, 32]
 subgoal_channels: 8
 hidden: 128
+dueling: false             # true: the head ends in value and advantage streams, Q = V + A - mean(A) (Wang et al. 2016)

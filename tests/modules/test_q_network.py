@@ -58,3 +58,14 @@ def test_actor_writes_greedy_action_and_action_values(net):
     assert td["action_value"].shape == (6, 3)
     assert torch.equal(td["action"], td["action_value"].argmax(-1))
     assert td["action"].dtype == torch.int64
+
+
+def test_the_dueling_head_is_value_plus_centred_advantage():
+    torch.manual_seed(0)
+    net = NavQNetwork(in_channels=3, channels=(8, 16, 16), subgoal_channels=4, hidden=32, image_size=32, dueling=True)
+    features = net.features(torch.rand(5, 3, 32, 32), torch.rand(5, 2))
+    hidden = net.head[:-1](features)
+    dueling = net.head[-1]
+    advantage = dueling.advantage(hidden)
+    torch.testing.assert_close(net.q_values(features), dueling.value(hidden) + advantage - advantage.mean(-1, True))
+    torch.testing.assert_close(net.q_values(features).mean(-1, keepdim=True), dueling.value(hidden))
