@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v22_memory_per/checkpoints/best.pt
+- trials=50
+- baselines=[]
