@@ -28,7 +28,7 @@ class ProportionalSampler(Sampler):
         max_capacity: the storage's capacity.
         alpha: priority exponent (0: uniform).
         beta: importance-sampling exponent (1: full correction of the sampling bias).
-        eps: added to every priority, so that no transition is never drawn.
+        eps: added to every priority, so that every transition can still be drawn.
     """
 
     def __init__(self, max_capacity: int, alpha: float, beta: float, eps: float = 1e-6) -> None:
