@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v23_memory_seed2/checkpoints/dqn.pt
+- trials=50
+- baselines=[]
