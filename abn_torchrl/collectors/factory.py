@@ -202,7 +202,14 @@ def collect(collector: BaseCollector) -> Iterator[TensorDictBase]:
 
 
 def sync_weights(collector: BaseCollector) -> None:
-    """Push the policy's weights (and its epsilon buffer) to the workers; a dead worker is a CollectorError."""
+    """Push the policy's weights (and its epsilon buffer) to the workers; a dead worker is a CollectorError.
+
+    The workers are asked first: torchrl waits up to its weight-sync timeout (60 s) for every worker's
+    acknowledgement, so an update sent to a worker that has exited would stall training that long."""
+    dead = dead_workers(collector)
+    if dead:
+        names = ", ".join(f"worker {i} is not running" for i in dead)
+        raise CollectorError(f"the collector failed ({names}): its process exited before the weight update")
     try:
         collector.update_policy_weights_()
     except Exception as err:
