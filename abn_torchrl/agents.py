@@ -42,7 +42,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 
 # Options added after checkpoints were written, with the values that keep the behaviour those checkpoints had.
 ADDED_OPTIONS = {
-    "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0},
+    "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "stall_meter": 0},
     "model": {"dueling": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5},
 }

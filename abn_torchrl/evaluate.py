@@ -198,10 +198,16 @@ def evaluate_baseline(
 
 
 def _cells(result: dict | None, first: int | None) -> dict | None:
-    """The summary of ``result``'s trials, or of its first ``first`` trials."""
+    """The summary of ``result``'s trials, or of its first ``first`` trials (summarised again, so that results
+    written before a metric existed get it wherever their trial records hold what it needs)."""
     if result is None:
         return None
-    return summarize(result["trials_detail"][:first]) if first else result
+    return summarize(result["trials_detail"][:first])
+
+
+def _timeouts(summary: dict) -> str:
+    stalled = summary.get("stalled_timeouts")
+    return f"{summary['timeouts']} ({'-' if stalled is None else stalled})"
 
 
 def navigation_table(results: list[dict], real_trials: int | None = None, extra: bool = False) -> str:
@@ -209,7 +215,7 @@ def navigation_table(results: list[dict], real_trials: int | None = None, extra:
     distance to the goal and collisions (with unmapped clutter in brackets), each in a Seen, Unseen
     and Real (proxy) column as far as evaluated. ``real_trials`` counts only the first that many
     real-proxy trials (the paper ran 10 real trials); ``extra`` adds the success rate's Wilson 95 %
-    interval, SPL and mean episode length."""
+    interval, the time-outs (those that stalled in brackets), SPL and mean episode length."""
     rows: dict[str, dict] = {}
     for r in results:
         rows.setdefault(r["checkpoint"] or r["agent"], {})[r["column"]] = r
@@ -220,6 +226,7 @@ def navigation_table(results: list[dict], real_trials: int | None = None, extra:
     if extra:
         metrics += [
             ("success 95 % CI", lambda s: "{:.2f}-{:.2f}".format(*success_interval(s["successes"], s["trials"]))),
+            ("# of time-outs (stalled)", _timeouts),
             ("SPL", lambda s: f"{s['spl']:.2f}"),
             ("mean steps", lambda s: f"{s['mean_episode_length']:.0f}"),
         ]

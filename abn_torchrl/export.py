@@ -24,6 +24,8 @@ def describe_inputs(env: dict) -> str:
     actions, frames = action_history(env), frame_stack(env)
     memory = ["last action"] if actions == 1 else [f"last {actions} actions"] if actions else []
     memory += [f"{frames}-frame stack"] if frames > 1 else []
+    stall = env.get("stall_meter", 0)
+    memory += [f"a stall meter of {stall} steps"] if stall else []
     bins = env.get("obstacle_memory", 0)
     memory += [f"a {bins}-bin obstacle memory of {env['obstacle_memory_range']:g} m"] if bins else []
     return (f"`{env['input']}` ({env['image_size']} px, {env['camera_fov_deg']:g} deg camera"

@@ -434,6 +434,7 @@ class EnvSchema:
     extra_sensors: list[str] = MISSING
     previous_action: Any = MISSING  # false, true or a number of past actions
     frame_stack: int = MISSING
+    stall_meter: int = MISSING
     layout: list[str] = MISSING
     appearance: str = MISSING
     image_size: int = MISSING

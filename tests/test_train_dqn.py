@@ -52,7 +52,7 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
     [
         (["env.input=blind"], 1, 2),
         (["env.previous_action=true"], 3, 5),
-        (["env.previous_action=4"], 3, 14),
+        (["env.previous_action=4", "env.stall_meter=32"], 3, 15),
         (["env.obstacle_memory=8", "model.dueling=true"], 3, 10),
         (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
         (["env.frame_stack=4", "train.replay_images=float32"], 12, 2),

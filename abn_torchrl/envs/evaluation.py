@@ -1,4 +1,4 @@
-"""Navigation trials and their metrics (the paper's Table I, plus SPL and episode length)."""
+"""Navigation trials and their metrics (the paper's Table I, plus SPL, episode length and how the failures end)."""
 
 from __future__ import annotations
 
@@ -32,6 +32,19 @@ def rollout_episode(env: EnvBase, policy: Callable[[TensorDictBase], TensorDictB
     return env.rollout(base_env(env).config.max_steps, policy, break_when_any_done=True)
 
 
+STALL_WINDOW_STEPS = 100  # a time-out is "stalled" when its last 100 positions ...
+STALL_RADIUS_M = 1.0  # ... all lie within 1 m of their centroid: the robot turns in place or circles
+
+
+def stalled(poses: np.ndarray) -> bool:
+    """Whether the last ``STALL_WINDOW_STEPS`` positions of ``poses`` (T, 3) stay within ``STALL_RADIUS_M``
+    of their centroid (False for an episode shorter than the window)."""
+    if len(poses) <= STALL_WINDOW_STEPS:
+        return False
+    tail = poses[-STALL_WINDOW_STEPS:, :2]
+    return bool(np.linalg.norm(tail - tail.mean(axis=0), axis=1).max() <= STALL_RADIUS_M)
+
+
 def trajectory_poses(rollout: TensorDictBase) -> np.ndarray:
     """Poses (T + 1, 3) of a rollout: every step's start and the last step's end."""
     return np.concatenate([rollout["pose"].numpy(), rollout["next", "pose"][-1:].numpy()])
@@ -42,11 +55,13 @@ def trial_record(env: EnvBase, rollout: TensorDictBase, seed: int) -> dict:
     episode = base_env(env).episode
     poses = trajectory_poses(rollout)
     travelled = float(np.linalg.norm(np.diff(poses[:, :2], axis=0), axis=1).sum())
+    success, collision = bool(rollout["next", "success"][-1]), bool(rollout["next", "collision"].any())
     return {
         "seed": seed,
         "layout": episode.world.layout.name,
-        "success": bool(rollout["next", "success"][-1]),
-        "collision": bool(rollout["next", "collision"].any()),
+        "success": success,
+        "collision": collision,
+        "stalled": not success and not collision and stalled(poses),
         "clutter_collision": bool(rollout["next", "collision"].any()) and base_env(env).core.collided_with_clutter,
         "final_distance_m": float(rollout["next", "goal_distance"][-1]),
         "steps": len(rollout),
@@ -68,8 +83,10 @@ def run_trials(env: EnvBase, policy, seeds: Iterable[int]) -> list[dict]:
 
 def summarize(trials: list[dict]) -> dict:
     """successes / N, mean final distance to the goal, collisions (and how many with unmapped
-    clutter), SPL (Anderson et al. 2018, with the RRT* path as the shortest path) and mean episode length."""
+    clutter), time-outs (and how many :func:`stalled`; None for trials recorded before that field), SPL
+    (Anderson et al. 2018, with the RRT* path as the shortest path) and mean episode length."""
     n = len(trials)
+    timeouts = [t for t in trials if not t["success"] and not t["collision"]]
     spl = [t["success"] * t["path_length_m"] / max(t["path_length_m"], t["travelled_m"], 1e-9) for t in trials]
     return {
         "trials": n,
@@ -78,6 +95,8 @@ def summarize(trials: list[dict]) -> dict:
         "mean_final_distance_m": float(np.mean([t["final_distance_m"] for t in trials])) if n else math.nan,
         "collisions": sum(t["collision"] for t in trials),
         "clutter_collisions": sum(t.get("clutter_collision", False) for t in trials),
+        "timeouts": len(timeouts),
+        "stalled_timeouts": sum(t["stalled"] for t in timeouts) if all("stalled" in t for t in trials) else None,
         "spl": float(np.mean(spl)) if n else math.nan,
         "mean_episode_length": float(np.mean([t["steps"] for t in trials])) if n else math.nan,
     }

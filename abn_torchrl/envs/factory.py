@@ -22,11 +22,12 @@ from abn_torchrl.transforms import (
     SegmentationToImage,
     SegNetSegmentation,
     SelectInput,
+    StallMeter,
     SubgoalEncoding,
 )
 
 TRANSFORM_KEYS = ("input", "semantic_encoding", "subgoal_max_distance", "max_depth", "extra_sensors", "previous_action",
-                  "frame_stack")  # fmt: skip
+                  "frame_stack", "stall_meter")  # fmt: skip
 
 
 def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig, dict[str, Any]]:
@@ -55,6 +56,9 @@ def split_env_config(cfg: Mapping[str, Any] | DictConfig) -> tuple[HomeNavConfig
     previous = transform.get("previous_action", False)
     if not isinstance(previous, int) or previous < 0:
         raise ConfigError(f"env.previous_action must be false, true or a number of past actions, got {previous!r}")
+    stall = transform.get("stall_meter", 0)
+    if isinstance(stall, bool) or not isinstance(stall, int) or stall < 0:
+        raise ConfigError(f"env.stall_meter must be a number of steps >= 0 (0: off), got {stall!r}")
     stack = transform.get("frame_stack", 1)
     if isinstance(stack, bool) or not isinstance(stack, int) or stack < 1:
         raise ConfigError(f"env.frame_stack must be a number of frames >= 1 (1: one frame, no stack), got {stack!r}")
@@ -70,8 +74,9 @@ def action_history(transform: Mapping[str, Any]) -> int:
 
 
 def subgoal_scalars(config: HomeNavConfig, transform: Mapping[str, Any]) -> int:
-    """Length of the network's sub-goal vector: angle and distance, the past actions' one-hots, the obstacle scan."""
-    return 2 + 3 * action_history(transform) + config.obstacle_memory
+    """Length of the network's sub-goal vector: angle and distance, the past actions' one-hots, the stall
+    meter, the obstacle scan."""
+    return 2 + 3 * action_history(transform) + bool(transform.get("stall_meter", 0)) + config.obstacle_memory
 
 
 def frame_stack(transform: Mapping[str, Any]) -> int:
@@ -101,7 +106,11 @@ def make_env(
     history = action_history(transform)
     if history:
         steps.append(PreviousAction(out_key="previous_action", history=history))
-    appended = ["previous_action"] * bool(history) + ["obstacle_scan"] * bool(config.obstacle_memory)
+    stall_window = transform.get("stall_meter", 0)
+    if stall_window:
+        steps.append(StallMeter(stall_window, out_key="stall"))
+    appended = ["previous_action"] * bool(history) + ["stall"] * bool(stall_window)
+    appended += ["obstacle_scan"] * bool(config.obstacle_memory)
     steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), append_keys=appended))
     max_depth = transform.get("max_depth", 5.0)
     frames = frame_stack(transform)

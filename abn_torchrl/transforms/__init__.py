@@ -6,6 +6,7 @@ from abn_torchrl.transforms.multistep import WorkerMultiStep, split_streams
 from abn_torchrl.transforms.previous_action import PreviousAction
 from abn_torchrl.transforms.segmentation import CLASS_COLORS, ENCODINGS, SegmentationToImage
 from abn_torchrl.transforms.segnet import SegNetSegmentation
+from abn_torchrl.transforms.stall_meter import StallMeter
 from abn_torchrl.transforms.subgoal import SubgoalEncoding
 
 __all__ = [
@@ -18,6 +19,7 @@ __all__ = [
     "SegNetSegmentation",
     "SegmentationToImage",
     "SelectInput",
+    "StallMeter",
     "SubgoalEncoding",
     "WorkerMultiStep",
     "newest_frame",

@@ -10,6 +10,8 @@ max_depth: 5.0               # depth mapped to 1 in the depth input
 extra_sensors: []            # more cameras to render beside the input one (e.g. [rgb] for videos)
 previous_action: false       # true (or K): the one-hot of the last action (of the last K, newest first) joins the sub-goal vector
 frame_stack: 1               # K > 1: the network image is the last K frames (K * C channels, the Atari DQN's stack)
+stall_meter: 0               # K > 0: how long the robot has stayed within 0.5 m, in units of K steps (capped at 1), joins
+                             # the sub-goal vector: a turning-in-place loop changes the input on every pass (0: off)
 layout: [procedural, living_room, living_dining, bedroom_corridor]  # scene names in conf/scene/ or YAML paths, one drawn
                              # per episode (a generator, e.g. procedural, stands for its pool of homes)
 appearance: sim              # sim (training look) | real (held-out look)

@@ -1,12 +1,13 @@
-"""Navigation trials and metrics: determinism for a seed, and the metric arithmetic."""
+"""Navigation trials and metrics: determinism for a seed, the metric arithmetic, and stalled time-outs."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import torch
 
 from abn_torchrl.envs import make_env
-from abn_torchrl.envs.evaluation import run_trials, success_interval, summarize
+from abn_torchrl.envs.evaluation import STALL_WINDOW_STEPS, run_trials, stalled, success_interval, summarize
 from abn_torchrl.modules import NavQNetwork, make_q_actor
 
 ENV = {"input": "semantic", "layout": ["living_room", "bedroom_corridor"], "image_size": 16, "max_steps": 30}
@@ -39,6 +40,32 @@ def test_summary_metrics_by_hand():
     assert metrics["mean_final_distance_m"] == pytest.approx(0.9)
     assert metrics["spl"] == pytest.approx((4.0 / 5.0 + 0.0 + 2.0 / 2.0) / 3)  # l / max(p, l) per success
     assert metrics["mean_episode_length"] == pytest.approx(12.0)
+    assert metrics["timeouts"] == 0
+    assert metrics["stalled_timeouts"] is None  # records from before the field: not counted as zero
+
+
+def test_timeouts_count_the_episodes_that_neither_arrive_nor_collide_and_which_of_them_stalled():
+    base = {"final_distance_m": 1.0, "steps": 300, "path_length_m": 4.0, "travelled_m": 5.0}
+    trials = [{**base, "success": True, "collision": False, "stalled": False},
+              {**base, "success": False, "collision": True, "stalled": False},
+              {**base, "success": False, "collision": False, "stalled": True},
+              {**base, "success": False, "collision": False, "stalled": False}]  # fmt: skip
+    metrics = summarize(trials)
+    assert (metrics["timeouts"], metrics["stalled_timeouts"]) == (2, 1)
+
+
+def test_a_robot_turning_in_place_or_circling_stalls_and_one_that_travels_does_not():
+    steps = STALL_WINDOW_STEPS + 50
+    turning = np.zeros((steps, 3))
+    turning[:, 2] = np.arange(steps) * 0.4
+    angle = np.arange(steps) * 0.3
+    circling = np.stack([2 + 0.9 * np.cos(angle), 2 + 0.9 * np.sin(angle), angle], axis=1)  # 0.9 m circle
+    driving = np.stack([np.arange(steps) * 0.25, np.zeros(steps), np.zeros(steps)], axis=1)
+    wide_circle = circling.copy()
+    wide_circle[:, :2] = 2 + 1.2 * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+    assert stalled(turning) and stalled(circling)
+    assert not stalled(driving) and not stalled(wide_circle)
+    assert not stalled(turning[:STALL_WINDOW_STEPS])  # too short to tell
 
 
 def test_success_interval_is_the_wilson_score_interval():
