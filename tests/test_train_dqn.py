@@ -317,14 +317,22 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
 
 
 @pytest.mark.slow
-def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced(compose_config):
+def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced_and_an_exited_worker_is_named(
+    compose_config,
+):
+    """The second part shares the first one's collector (two spawned workers take ~20 s to start): a weight
+    update to a worker that has exited fails at once naming it, where torchrl would wait its 60 s
+    acknowledgement timeout for an answer that cannot come."""
+    import os
+    import signal
+    import time
     from functools import partial
 
     from tensordict.nn import TensorDictSequential
     from torchrl.modules import EGreedyModule
 
     from abn_torchrl.agents import build_network
-    from abn_torchrl.collectors import make_collector, sync_weights
+    from abn_torchrl.collectors import CollectorError, make_collector, sync_weights
     from abn_torchrl.modules import make_q_actor
     from abn_torchrl.train_dqn import make_training_env
 
@@ -346,10 +354,19 @@ def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced(compos
     sync_weights(collector)
     next(batches)
     after = next(batches)
-    collector.shutdown()
     assert unsynced["action"].unique().numel() > 1  # the learner's changes are not read in place
     assert egreedy.eps.item() == 0.0
     assert (after["action"] == 2).all()
+
+    os.kill(collector.procs[1].pid, signal.SIGKILL)
+    collector.procs[1].join(timeout=10)
+    started = time.monotonic()
+    try:
+        with pytest.raises(CollectorError, match=r"\(worker 1 is not running\): its process exited"):
+            sync_weights(collector)
+        assert time.monotonic() - started < 5
+    finally:
+        collector.shutdown()
 
 
 def test_best_pt_is_the_top_candidate_reevaluated_on_fresh_episodes(compose_config, tmp_path):
