@@ -1,0 +1,55 @@
+"""What a greedy DQN does in its stalled time-outs (a measurement, not a test): replays the trials that an
+evaluation marked ``stalled`` with the same checkpoint and episode seeds, and prints each one's last actions.
+
+    python benchmarks/stall_actions.py CHECKPOINT NAVIGATION_JSON [--per-column 4] [--last 60]
+
+``NAVIGATION_JSON`` is the ``navigation.json`` that ``python -m abn_torchrl.evaluate checkpoint=CHECKPOINT`` wrote.
+The seen and unseen columns replay in the checkpoint's own env config with the column's homes (the
+evaluation's task config is the same by default); the real column is skipped. F = forward, L = turn left,
+R = turn right; the replayed trial must end as the evaluation's did, or the script says so.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import json
+
+import torch
+from omegaconf import OmegaConf
+
+from abn_torchrl.agents import load_dqn
+from abn_torchrl.envs import make_env
+from abn_torchrl.envs.evaluation import rollout_episode, stalled, trajectory_poses
+
+ACTION_LETTERS = "FLR"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("checkpoint")
+    parser.add_argument("navigation_json")
+    parser.add_argument("--per-column", type=int, default=4, help="stalled trials replayed per column")
+    parser.add_argument("--last", type=int, default=60, help="actions printed per trial")
+    args = parser.parse_args()
+
+    policy, cfg = load_dqn(args.checkpoint)
+    for column in json.load(open(args.navigation_json)):
+        if column["column"] == "real":
+            continue
+        env = make_env(OmegaConf.to_container(OmegaConf.merge(cfg.env, {"layout": column["layouts"]}), resolve=True))
+        stalls = [t for t in column["trials_detail"] if t.get("stalled")][: args.per_column]
+        print(f"{column['column']}: {column['stalled_timeouts']} of {column['timeouts']} time-outs stalled")
+        for trial in stalls:
+            with torch.no_grad():
+                rollout = rollout_episode(env, policy, trial["seed"])
+            actions = rollout["action"].argmax(-1) if rollout["action"].ndim > 1 else rollout["action"]
+            tail = "".join(ACTION_LETTERS[a] for a in actions[-args.last :].tolist())
+            counts = collections.Counter(ACTION_LETTERS[a] for a in actions[-100:].tolist())
+            same = len(rollout) == trial["steps"] and stalled(trajectory_poses(rollout))
+            print(f"  {trial['layout']} seed {trial['seed']}: {tail}  last 100 {dict(counts)}"
+                  f"{'' if same else '  (replay differs from the evaluation)'}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
