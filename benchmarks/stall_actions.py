@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import collections
 import json
+from pathlib import Path
 
 import torch
 from omegaconf import OmegaConf
@@ -34,7 +35,7 @@ def main() -> None:
     args = parser.parse_args()
 
     policy, cfg = load_dqn(args.checkpoint)
-    for column in json.load(open(args.navigation_json)):
+    for column in json.loads(Path(args.navigation_json).read_text()):
         if column["column"] == "real":
             continue
         env = make_env(OmegaConf.to_container(OmegaConf.merge(cfg.env, {"layout": column["layouts"]}), resolve=True))
