@@ -307,7 +307,8 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
         "train.loss=l2", "train.eps_frames=4000", "train.eps_init=1.0", "train.eps_end=0.05",
         # gamma 0.9 and a step cost widen the gap between forward and a turn (with 0.99 and no cost, a turn is
         # worth 0.99 of a forward step's value): on an AMD EPYC `vm` the final greedy policy reached the goal
-        # with 0.99 and no cost in 0 of 2 seeds (0, 1), with these in 4 of 4 (seeds 0-3), 8000 frames each
+        # with 0.99 and no cost in 0 of 2 runs (seed 0; seed 1 with an evaluation every 1000 frames), with
+        # these in 4 of 4 (seeds 0-3), 8000 frames each
         "train.gamma=0.9", "env.rewards.step=-1",
         "train.target_update_interval=50", "train.eval_episodes=5", "train.eval_every_frames=100000",
         "train.checkpoint_every_frames=100000",

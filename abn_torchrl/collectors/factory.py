@@ -171,6 +171,10 @@ def _release(group, shutdown_ray: bool) -> None:
         ray.shutdown()
 
 
+def _not_running(dead: list[int]) -> str:
+    return ", ".join(f"worker {i} is not running" for i in dead)
+
+
 def dead_workers(collector: BaseCollector) -> list[int]:
     """Indices of the collector's worker processes known to have exited (a process torchrl has already
     closed cannot be asked and is left out)."""
@@ -195,8 +199,8 @@ def collect(collector: BaseCollector) -> Iterator[TensorDictBase]:
         except StopIteration:
             return
         except Exception as err:
-            dead = [f"worker {i} is not running" for i in dead_workers(collector)]
-            where = f" ({', '.join(dead)})" if dead else ""
+            dead = dead_workers(collector)
+            where = f" ({_not_running(dead)})" if dead else ""
             raise CollectorError(f"the collector failed{where}: {type(err).__name__}: {err}") from err
         yield batch
 
@@ -208,8 +212,9 @@ def sync_weights(collector: BaseCollector) -> None:
     acknowledgement, so an update sent to a worker that has exited would stall training that long."""
     dead = dead_workers(collector)
     if dead:
-        names = ", ".join(f"worker {i} is not running" for i in dead)
-        raise CollectorError(f"the collector failed ({names}): its process exited before the weight update")
+        raise CollectorError(
+            f"the collector failed ({_not_running(dead)}): its process exited before the weight update"
+        )
     try:
         collector.update_policy_weights_()
     except Exception as err:

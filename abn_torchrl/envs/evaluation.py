@@ -62,7 +62,7 @@ def trial_record(env: EnvBase, rollout: TensorDictBase, seed: int) -> dict:
         "success": success,
         "collision": collision,
         "stalled": not success and not collision and stalled(poses),
-        "clutter_collision": bool(rollout["next", "collision"].any()) and base_env(env).core.collided_with_clutter,
+        "clutter_collision": collision and base_env(env).core.collided_with_clutter,
         "final_distance_m": float(rollout["next", "goal_distance"][-1]),
         "steps": len(rollout),
         "path_length_m": float(np.linalg.norm(np.diff(episode.path, axis=0), axis=1).sum()),
