@@ -44,7 +44,8 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "stall_meter": 0},
     "model": {"dueling": False},
-    "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5},
+    "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
+              "stall_penalty": -15.0},
 }
 
 

@@ -32,6 +32,17 @@ def describe_inputs(env: dict) -> str:
             f"{''.join(', ' + m for m in memory)}), trained on layouts {', '.join(env['layout'])}")  # fmt: skip
 
 
+def describe_training(state: dict) -> list[str]:
+    """The card's lines on how a ``dqn`` checkpoint was trained: frames, updates, workers, episode rules, time."""
+    train = state["config"]["train"]
+    lines = [f"- frames: {state['frames']} ({state['updates']} optimiser steps, {train['num_workers']} collector "
+             "workers)"]  # fmt: skip
+    if train.get("stall_limit"):
+        lines += [f"- training episodes ended after {train['stall_limit']} steps within 0.5 m, reward "
+                  f"{train['stall_penalty']:g} (`train.stall_limit`)"]  # fmt: skip
+    return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
+
+
 def evaluation_lines(evaluation: list[dict], baseline: bool = False) -> list[str]:
     """One card line per evaluated column (rows of ``navigation.json``); a ``baseline`` line names its agent."""
     lines = []
@@ -101,7 +112,7 @@ def export_agent(run: Path, destination: Path, evaluation: list[dict], command: 
         branch_lines = [f"- attention branch: `{branch_path}`, validation agreement with this DQN "
                         f"{validation['agreement']:.3f} on {validation['states']} held-out states"]  # fmt: skip
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-    env, train = state["config"]["env"], state["config"]["train"]
+    env = state["config"]["env"]
     card = destination.with_suffix(".md")
     write_text_atomic(
         card,
@@ -110,9 +121,7 @@ def export_agent(run: Path, destination: Path, evaluation: list[dict], command: 
             f"DQN for input {describe_inputs(env)}.\n",
             f"- command: `{command}`",
             f"- exported at commit `{commit}`",
-            f"- frames: {state['frames']} ({state['updates']} optimiser steps, "
-            f"{train['num_workers']} collector workers)",
-            f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine",
+            *describe_training(state),
             *evaluation_lines(evaluation),
             *evaluation_lines(baselines, baseline=True),
             *branch_lines,

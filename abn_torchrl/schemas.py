@@ -124,6 +124,8 @@ class TrainConfig:
     checkpoint_every_frames: int = MISSING
     logger: str = MISSING
     torch_threads: int = MISSING
+    stall_limit: int = MISSING
+    stall_penalty: float = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.collectors import COLLECTORS
@@ -136,6 +138,8 @@ class TrainConfig:
             raise ValueError(f"train.select_top_k must be 0 (off) or a number of checkpoints, got {self.select_top_k}")
         if self.select_top_k:
             require_positive_int(self.select_episodes, "train.select_episodes")
+        if self.stall_limit < 0:
+            raise ValueError(f"train.stall_limit must be 0 (off) or a number of steps, got {self.stall_limit}")
         if self.max_minutes is not None and not self.max_minutes > 0:
             raise ValueError(f"train.max_minutes must be positive or null, got {self.max_minutes!r}")
         if not 0 < self.gamma < 1:

@@ -44,7 +44,7 @@ from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
-from abn_torchrl.transforms import WorkerMultiStep, split_streams
+from abn_torchrl.transforms import StallTermination, WorkerMultiStep, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
@@ -82,11 +82,15 @@ def validate(cfg: DictConfig) -> None:
                           f"up to {last_eval_seed}, into seeds.navigation ({cfg.seeds.navigation})")  # fmt: skip
 
 
-def make_training_env(env_cfg: dict, torch_threads: int = 1, seed: int | None = None):
-    """The collector's env: ``make_env`` plus an episode-return counter. Runs in each worker, so it
-    also sets that process's torch threads (the policy forward there must not oversubscribe)."""
+def make_training_env(env_cfg: dict, torch_threads: int = 1, stall_limit: int = 0, stall_penalty: float = 0.0,
+                       seed: int | None = None):  # fmt: skip
+    """The collector's env: ``make_env``, the stall termination (``train.stall_limit`` > 0) and an episode-return
+    counter. Runs in each worker, so it also sets that process's torch threads (the policy forward there must
+    not oversubscribe)."""
     torch.set_num_threads(torch_threads)
     env = make_env(env_cfg, seed=seed)
+    if stall_limit:
+        env.append_transform(StallTermination(stall_limit, stall_penalty))
     env.append_transform(RewardSum())
     return env
 
@@ -366,7 +370,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     if t.frames > state.frames:
         # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
         seeds = [{"seed": cfg.seed + state.frames + i} for i in range(t.num_workers)]
-        env_fn = partial(make_training_env, env_cfg, t.torch_threads)
+        env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty)
         collector = make_collector(t.collector, env_fn, learner.explore, seeds, t.frames_per_batch,
                                    t.frames - state.frames, OmegaConf.to_container(t.ray, resolve=True))  # fmt: skip
 

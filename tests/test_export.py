@@ -9,7 +9,7 @@ import pytest
 
 from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
-from abn_torchrl.export import describe_inputs, main
+from abn_torchrl.export import describe_inputs, describe_training, main
 
 
 def row(checkpoint: str | None, column: str, successes: int, agent: str = "dqn", input: str = "semantic") -> dict:
@@ -89,3 +89,12 @@ def test_the_card_names_every_memory_the_network_reads():
            "previous_action": 4, "obstacle_memory": 24, "obstacle_memory_range": 2.0}  # fmt: skip
     assert describe_inputs(env) == ("`semantic` (64 px, 120 deg camera, last 4 actions, a 24-bin obstacle memory of "
                                     "2 m), trained on layouts living_room")  # fmt: skip
+
+
+def test_the_card_names_a_training_rule_that_ends_stalled_episodes():
+    state = {"frames": 100, "updates": 3, "wall_time_s": 90.0, "config": {"train": {"num_workers": 2}}}
+    assert describe_training(state) == ["- frames: 100 (3 optimiser steps, 2 collector workers)",
+                                        "- wall time: 1.5 min on the 2-CPU machine"]  # fmt: skip
+    state["config"]["train"] |= {"stall_limit": 32, "stall_penalty": -15.0}
+    assert describe_training(state)[1] == ("- training episodes ended after 32 steps within 0.5 m, reward -15 "
+                                           "(`train.stall_limit`)")  # fmt: skip

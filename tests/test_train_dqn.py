@@ -52,7 +52,7 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
     [
         (["env.input=blind"], 1, 2),
         (["env.previous_action=true"], 3, 5),
-        (["env.previous_action=4", "env.stall_meter=32"], 3, 15),
+        (["env.previous_action=4", "env.stall_meter=32", "train.stall_limit=8"], 3, 15),
         (["env.obstacle_memory=8", "model.dueling=true"], 3, 10),
         (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
         (["env.frame_stack=4", "train.replay_images=float32"], 12, 2),
@@ -254,6 +254,7 @@ def test_prioritized_replay_draws_transitions_in_proportion_to_their_td_error(co
         ("env.frame_stack=0", "env.frame_stack"),
         ("train.priority_alpha=1.5", "train.priority_alpha"),
         ("env.obstacle_memory=-2", "env.obstacle_memory"),
+        ("train.stall_limit=-1", "train.stall_limit"),
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):
