@@ -126,6 +126,7 @@ class TrainConfig:
     torch_threads: int = MISSING
     stall_limit: int = MISSING
     stall_penalty: float = MISSING
+    save_replay: bool = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.collectors import COLLECTORS

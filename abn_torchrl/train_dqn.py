@@ -39,7 +39,7 @@ from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.data import ProportionalSampler
+from abn_torchrl.data import ProportionalSampler, load_replay, replay_dir, save_replay
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
@@ -59,7 +59,7 @@ TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
 SELECTION_SEED_OFFSET = 500_000  # the final selection's episodes: eval_seed + this + i, apart from the periodic ones
 RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "train.collector", "train.ray",
                   "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames",
-                  "train.select_episodes")  # fmt: skip
+                  "train.select_episodes", "train.save_replay")  # fmt: skip
 
 
 def validate(cfg: DictConfig) -> None:
@@ -237,10 +237,18 @@ def save_run(path: Path, learner: Learner, state: TrainState, cfg: DictConfig) -
     save_checkpoint(path, payload | {"config": OmegaConf.to_container(cfg, resolve=True)})
 
 
+def checkpoint_run(checkpoints: Path, learner: Learner, state: TrainState, cfg: DictConfig) -> None:
+    """The run's resumable ``dqn.pt``, with ``train.save_replay`` the replay buffer beside it (saved first: a kill
+    between the two leaves a buffer that the checkpoint does not match, and a resume then starts empty)."""
+    if cfg.train.save_replay:
+        save_replay(learner.buffer, replay_dir(checkpoints / "dqn.pt"), state.frames)
+    save_run(checkpoints / "dqn.pt", learner, state, cfg)
+
+
 def restore(cfg: DictConfig, run_dir: Path, learner: Learner, state: TrainState) -> None:
     """Continue from ``resume`` or the run folder's own checkpoint, if there is one: weights, optimiser,
-    exploration, run state and RNG; the CSV curves are cut back to the checkpoint, and the source's
-    ``best.pt`` is copied into a new run folder."""
+    exploration, run state, RNG and (``train.save_replay``) the replay buffer; the CSV curves are cut back to
+    the checkpoint, and the source's ``best.pt`` is copied into a new run folder."""
     resume = resolve_resume(cfg, run_dir)
     if resume is None:
         return
@@ -256,6 +264,8 @@ def restore(cfg: DictConfig, run_dir: Path, learner: Learner, state: TrainState)
     if state.evaluated_at != state.frames:  # the last evaluation is only kept if it ran at the checkpoint
         state.eval, state.evaluated_at = {}, None
     torch.set_rng_state(stored["torch_rng"])
+    if cfg.train.save_replay:
+        print(load_replay(learner.buffer, replay_dir(resume), state.frames))
     trim_csv_scalars(run_dir / "logs", state.frames)  # drop what a killed run logged after its checkpoint,
     if state.evaluated_at != state.frames:  # and an evaluation at the checkpoint's frames that it missed
         trim_csv_scalars(run_dir / "logs", state.frames - 1, names=EVAL_SCALARS)
@@ -391,7 +401,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
                 evaluate(learner, state)
                 next_eval += t.eval_every_frames
             if state.frames >= next_checkpoint:
-                save_run(checkpoints / "dqn.pt", learner, state, cfg)
+                checkpoint_run(checkpoints, learner, state, cfg)
                 next_checkpoint += t.checkpoint_every_frames
             if t.max_minutes is not None and state.wall_time_s >= 60 * t.max_minutes:
                 print(f"train.max_minutes ({t.max_minutes}) reached at {state.frames} frames")
@@ -399,7 +409,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             show_progress(progress, batch.numel(), learner, state, recent)
             mark = time.perf_counter()
     except CollectorError as err:
-        save_run(checkpoints / "dqn.pt", learner, state, cfg)
+        checkpoint_run(checkpoints, learner, state, cfg)
         raise CollectorError(f"{err} -- training stopped at {state.frames} frames with a checkpoint in {run_dir}; "
                              f"re-run with hydra.run.dir={run_dir} to continue") from err  # fmt: skip
     finally:
@@ -410,7 +420,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         evaluate(learner, state)
     if t.select_top_k and state.candidates and state.selection.get("frames") != state.frames:
         evaluate.select(state)
-    save_run(checkpoints / "dqn.pt", learner, state, cfg)
+    checkpoint_run(checkpoints, learner, state, cfg)
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip
     summary = {"frames": state.frames, "updates": state.updates, "wall_time_s": state.wall_time_s,

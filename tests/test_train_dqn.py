@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -77,12 +78,16 @@ def test_max_minutes_stops_a_run_early_with_an_evaluated_checkpoint(compose_conf
     assert load_checkpoint(tmp_path, "dqn")["frames"] == summary["frames"]
 
 
-def test_resume_continues_frames_optimiser_and_exploration(compose_config, tmp_path):
+def test_resume_continues_frames_optimiser_exploration_and_replay_buffer(compose_config, tmp_path, capsys):
     first = compose_config("train_dqn", [*TINY, "train.frames=128", "train.num_workers=1"])
     train(first, tmp_path)
     before = load_checkpoint(tmp_path, "dqn")
+    replay = tmp_path / "checkpoints" / "replay_buffer" / "abn_meta.json"
+    assert json.loads(replay.read_text()) == {"frames": 128, "transitions": 128}
     second = compose_config("train_dqn", [*TINY, "train.frames=256", "train.num_workers=1"])
     summary = train(second, tmp_path)  # same run folder: resumes from its checkpoint
+    assert "replay buffer restored: 128 transitions" in capsys.readouterr().out
+    assert json.loads(replay.read_text()) == {"frames": 256, "transitions": 256}  # the old ones kept, 128 added
     after = load_checkpoint(tmp_path, "dqn")
     assert before["frames"] == 128 and summary["frames"] == after["frames"] == 256
     assert after["updates"] > before["updates"]

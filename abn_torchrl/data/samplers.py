@@ -80,6 +80,7 @@ class ProportionalSampler(Sampler):
         self._max_priority = 1.0
 
     def dumps(self, path: str | Path) -> None:
+        Path(path).mkdir(parents=True, exist_ok=True)  # ReplayBuffer.dumps gives a folder that does not exist yet
         torch.save(self.state_dict(), Path(path) / "sampler.pt")
 
     def loads(self, path: str | Path) -> None:

@@ -42,6 +42,8 @@ eval_episodes: 10
 select_top_k: 0              # > 0: keep the k best periodically evaluated checkpoints and, at the end, re-evaluate them
 select_episodes: 50          # on this many fresh episodes: the best of them becomes best.pt (0: best.pt is the best periodic one)
 checkpoint_every_frames: 25000
+save_replay: true            # dump the replay buffer beside every dqn.pt (checkpoints/replay_buffer/), so a resume replays
+                             # what the run had stored: 1.25 GB and ~2.5 s per dump for the clutter recipe's 50 000 (benchmarks/replay_checkpoint.py)
 stall_limit: 0               # K > 0: a training episode ends once the robot has stayed K steps within 0.5 m, with
 stall_penalty: -15.0         # this added to the reward (a stall then costs what a crash does); evaluation is unchanged
 logger: csv                  # csv | tensorboard
