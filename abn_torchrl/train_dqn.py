@@ -52,7 +52,8 @@ STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
 IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 with train.replay_images=uint8
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
-CURVES = ["train_episode_return", "train_success_rate", "train_loss", "epsilon", "eval_success_rate", "eval_spl"]
+CURVES = ["train_episode_return", "train_success_rate", "train_collision_rate", "train_stall_end_rate", "train_loss",
+          "epsilon", "eval_success_rate", "eval_spl"]  # fmt: skip
 # a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
 # RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
 TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
@@ -333,17 +334,23 @@ class PeriodicEvaluation:
 
 def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: DictConfig, logger,
                recent: dict[str, deque]) -> float:  # fmt: skip
-    """Store a collector batch, count its frames and finished episodes (``recent``: the last ones' success
+    """Store a collector batch, count its frames and finished episodes (``recent``: the last ones' outcomes
     and return), log them, and update once enough is stored; returns the seconds the update took."""
     learner.store(batch)
     batch = batch.reshape(-1)
     state.frames += batch.numel()
     learner.egreedy.step(batch.numel())
     done = batch["next", "done"].squeeze(-1)
-    recent["success"].extend(batch["next", "success"][done].squeeze(-1).tolist())
+    ended = {key: batch["next", key][done].squeeze(-1) for key in ("success", "collision", "terminated")}
+    recent["success"].extend(ended["success"].tolist())
+    recent["collision"].extend(ended["collision"].tolist())
+    recent["stall_end"].extend((ended["terminated"] & ~ended["success"] & ~ended["collision"]).tolist())
     recent["return"].extend(batch["next", "episode_reward"][done].squeeze(-1).tolist())
     if recent["success"] and done.any():
         logger.log_scalar("train_success_rate", float(np.mean(recent["success"])), step=state.frames)
+        logger.log_scalar("train_collision_rate", float(np.mean(recent["collision"])), step=state.frames)
+        if t.stall_limit:  # episodes the stall termination ended
+            logger.log_scalar("train_stall_end_rate", float(np.mean(recent["stall_end"])), step=state.frames)
         logger.log_scalar("train_episode_return", float(np.mean(recent["return"])), step=state.frames)
     logger.log_scalar("epsilon", learner.egreedy.eps.item(), step=state.frames)
     if len(learner.buffer) < t.learning_starts:
@@ -384,7 +391,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         collector = make_collector(t.collector, env_fn, learner.explore, seeds, t.frames_per_batch,
                                    t.frames - state.frames, OmegaConf.to_container(t.ray, resolve=True))  # fmt: skip
 
-    recent = {"success": deque(maxlen=100), "return": deque(maxlen=100)}  # of the last episodes
+    recent = {key: deque(maxlen=100) for key in ("success", "collision", "stall_end", "return")}  # the last episodes
     progress = tqdm(total=t.frames, initial=state.frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
     next_eval = (state.frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (state.frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames

@@ -53,7 +53,7 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, worker
     [
         (["env.input=blind"], 1, 2),
         (["env.previous_action=true"], 3, 5),
-        (["env.previous_action=4", "env.stall_meter=32", "train.stall_limit=8"], 3, 15),
+        (["env.previous_action=4", "env.stall_meter=32"], 3, 15),
         (["env.obstacle_memory=8", "model.dueling=true"], 3, 10),
         (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
         (["env.frame_stack=4", "train.replay_images=float32"], 12, 2),
@@ -69,6 +69,23 @@ def test_blind_memory_and_async_variants_train_and_load(compose_config, tmp_path
     assert network.trunk[0].in_channels == channels and network.subgoal_maps.conv.in_channels == scalars
     td = load_dqn(tmp_path / "checkpoints" / "dqn.pt")[0](make_env(dict(saved_cfg.env)).reset())
     assert td["image"].shape[0] == channels and td["subgoal_features"].shape == (scalars,)
+
+
+def test_the_stall_termination_ends_random_training_episodes_and_their_outcomes_are_logged(compose_config, tmp_path):
+    # epsilon 1: random actions, a third of them forward, stay within 0.5 m for 4 steps often
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=256", "train.num_workers=1", "train.eps_init=1",
+                                       "train.eps_end=1", "train.stall_limit=4", "env.stall_meter=4"])  # fmt: skip
+    check_config(cfg, validate)
+    train(cfg, tmp_path)
+    scalars = tmp_path / "logs" / "dqn" / "scalars"
+    shares = {name: [float(line.split(",")[1]) for line in (scalars / f"{name}.csv").read_text().splitlines()]
+              for name in ("train_stall_end_rate", "train_collision_rate", "train_success_rate")}  # fmt: skip
+    assert max(shares["train_stall_end_rate"]) > 0
+    last = [values[-1] for values in shares.values()]
+    assert all(0 <= share <= 1 for share in last) and sum(last) <= 1 + 1e-6  # one outcome per episode at most
+    untouched = tmp_path / "without"
+    train(compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"]), untouched)
+    assert not (untouched / "logs" / "dqn" / "scalars" / "train_stall_end_rate.csv").exists()
 
 
 def test_max_minutes_stops_a_run_early_with_an_evaluated_checkpoint(compose_config, tmp_path):
