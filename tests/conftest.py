@@ -37,6 +37,22 @@ def compose_config():
     return _compose
 
 
+@pytest.fixture
+def scripted():
+    """``scripted([0, 1, 1])`` (or a tensor of actions) -> a policy for ``env.rollout`` that plays them in turn."""
+
+    def _policy(actions):
+        steps = iter(actions)
+
+        def policy(td):
+            td["action"] = torch.as_tensor(next(steps))
+            return td
+
+        return policy
+
+    return _policy
+
+
 TINY_DQN = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=20", "env.planner_min_iterations=200",
     "model.channels=[8,16,16]", "model.hidden=32", "train.frames=64", "train.num_workers=1",

@@ -47,12 +47,12 @@ def test_specs_hold_and_only_requested_sensors_are_rendered(sensors):
     assert env.observation_spec.is_in(rollout.select(*env.observation_spec.keys()))
 
 
-def test_same_seed_gives_same_episode_and_observations():
+def test_same_seed_gives_same_episode_and_observations(scripted):
     actions = torch.from_numpy(np.random.default_rng(0).integers(0, 3, size=15))
     runs = []
     for _ in range(2):
         env = HomeNavEnv(HOMES, sensors=("semantic", "depth"), seed=7, **SMALL)
-        runs.append((env, env.rollout(15, policy=_replay(actions), break_when_any_done=False)))
+        runs.append((env, env.rollout(15, policy=scripted(actions), break_when_any_done=False)))
     (env_a, first), (env_b, second) = runs
     assert (env_a.episode.start, env_a.episode.goal) == (env_b.episode.start, env_b.episode.goal)
     assert env_a.episode.path.tobytes() == env_b.episode.path.tobytes()
@@ -60,17 +60,6 @@ def test_same_seed_gives_same_episode_and_observations():
         assert torch.equal(first[key], second[key])
     assert torch.equal(first["next", "depth"], second["next", "depth"])
     assert torch.equal(first["next", "reward"], second["next", "reward"])
-
-
-def _replay(actions: torch.Tensor):
-    """A policy that plays back ``actions`` one per call."""
-    it = iter(actions)
-
-    def policy(td: TensorDict) -> TensorDict:
-        td["action"] = next(it)
-        return td
-
-    return policy
 
 
 def test_set_seed_reproduces_start_goal_and_path():

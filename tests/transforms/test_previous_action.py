@@ -13,13 +13,13 @@ CFG = {"input": "semantic", "layout": ["empty_room"], "image_size": 16, "planner
        "previous_action": True}  # fmt: skip
 
 
-def test_the_sub_goal_vector_ends_with_the_previous_action():
+def test_the_sub_goal_vector_ends_with_the_previous_action(scripted):
     env = make_env(CFG, seed=0)
     check_env_specs(env, seed=0)
     td = env.reset()
     assert td["subgoal_features"].shape == (5,) and not td["subgoal_features"][2:].any()
     actions = torch.tensor([2, 0, 1, 1])
-    rollout = env.rollout(4, policy=_replay(actions), break_when_any_done=False)
+    rollout = env.rollout(4, policy=scripted(actions), break_when_any_done=False)
     one_hot = torch.nn.functional.one_hot(actions, 3).float()
     torch.testing.assert_close(rollout["next", "subgoal_features"][:, 2:], one_hot)
     torch.testing.assert_close(rollout["subgoal_features"][1:, 2:], one_hot[:-1])  # carried into the next step
@@ -37,11 +37,11 @@ def test_a_re_transformed_observation_keeps_its_previous_action():
     torch.testing.assert_close(again["subgoal_features"], next_td["subgoal_features"])
 
 
-def test_a_history_of_three_actions_shifts_newest_first():
+def test_a_history_of_three_actions_shifts_newest_first(scripted):
     env = make_env(CFG | {"previous_action": 3}, seed=0)
     check_env_specs(env, seed=0)
     actions = torch.tensor([2, 0, 1, 1])
-    rollout = env.rollout(4, policy=_replay(actions), break_when_any_done=False)
+    rollout = env.rollout(4, policy=scripted(actions), break_when_any_done=False)
     one_hot = torch.nn.functional.one_hot(actions, 3).float()
     history = rollout["next", "subgoal_features"][:, 2:].reshape(4, 3, 3)
     torch.testing.assert_close(history[:, 0], one_hot)
@@ -57,13 +57,3 @@ def test_a_negative_history_is_a_config_error():
 
 def test_without_the_option_the_vector_is_the_sub_goal_alone():
     assert make_env(CFG | {"previous_action": False}, seed=0).reset()["subgoal_features"].shape == (2,)
-
-
-def _replay(actions):
-    steps = iter(actions)
-
-    def policy(td):
-        td["action"] = next(steps)
-        return td
-
-    return policy

@@ -17,32 +17,22 @@ CFG = {"input": "semantic", "layout": ["empty_room"], "image_size": 16, "planner
 FORWARD, LEFT = 0, 1
 
 
-def replay(actions):
-    steps = iter(actions)
-
-    def policy(td):
-        td["action"] = torch.tensor(next(steps))
-        return td
-
-    return policy
-
-
-def test_turning_in_place_fills_the_meter_step_by_step_up_to_one_and_it_follows_the_past_actions():
+def test_turning_in_place_fills_the_meter_step_by_step_up_to_one_and_it_follows_the_past_actions(scripted):
     env = make_env(CFG, seed=0)
     check_env_specs(env, seed=0)
     assert env.reset()["subgoal_features"][8] == 0  # angle, distance, 2 x 3 one-hots, then the meter
-    rollout = env.rollout(6, policy=replay([LEFT] * 6), break_when_any_done=False)
+    rollout = env.rollout(6, policy=scripted([LEFT] * 6), break_when_any_done=False)
     torch.testing.assert_close(rollout["next", "stall"][:, 0], torch.tensor([0.25, 0.5, 0.75, 1.0, 1.0, 1.0]))
     torch.testing.assert_close(rollout["next", "subgoal_features"][:, 8], rollout["next", "stall"][:, 0])
     assert rollout["next", "subgoal_features"].shape[-1] == 9
 
 
-def test_driving_away_empties_the_meter_and_a_reset_starts_it_at_zero():
+def test_driving_away_empties_the_meter_and_a_reset_starts_it_at_zero(scripted):
     env = make_env(CFG, seed=0)
     td = env.reset()
     start = td["pose"][:2].clone()
     # the empty room has space ahead of most starts; the meter is checked against the distance driven
-    rollout = env.rollout(6, policy=replay([LEFT, LEFT, FORWARD, FORWARD, FORWARD, LEFT]), auto_reset=False,
+    rollout = env.rollout(6, policy=scripted([LEFT, LEFT, FORWARD, FORWARD, FORWARD, LEFT]), auto_reset=False,
                           tensordict=td, break_when_any_done=True)  # fmt: skip
     poses = rollout["next", "pose"][:, :2]
     meter = rollout["next", "stall"][:, 0].tolist()
@@ -53,9 +43,9 @@ def test_driving_away_empties_the_meter_and_a_reset_starts_it_at_zero():
     assert env.reset()["stall"].item() == 0.0
 
 
-def test_a_re_transformed_observation_keeps_its_meter():
+def test_a_re_transformed_observation_keeps_its_meter(scripted):
     env = make_env(CFG, seed=0)
-    rollout = env.rollout(3, policy=replay([LEFT] * 3), break_when_any_done=False)
+    rollout = env.rollout(3, policy=scripted([LEFT] * 3), break_when_any_done=False)
     last = rollout["next"][-1]
     again = env.transform(last.exclude("subgoal_features", "image").clone())
     torch.testing.assert_close(again["subgoal_features"], last["subgoal_features"])
