@@ -3,6 +3,7 @@ maps per method, and the sanity check's original-against-randomised maps."""
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -80,11 +81,12 @@ def save_sanity_maps(filename: Path, images: np.ndarray, pairs: dict[str, tuple[
         for c, (test, (original, randomised)) in enumerate(pairs.items()):
             for offset, maps in enumerate((original, randomised)):
                 axes[r, 1 + 2 * c + offset].imshow(maps[r], cmap=CMAP)
-                if r == 0:
-                    which = "original" if offset == 0 else f"randomised\nrho={correlations[test]:.2f}"
-                    axes[r, 1 + 2 * c + offset].set_title(f"{test}\n{which}", fontsize=7)
+                if r == 0:  # the test's name wrapped to the panel's width, so neighbouring titles do not collide
+                    which = "original" if offset == 0 else f"randomised, rho={correlations[test]:.2f}"
+                    axes[r, 1 + 2 * c + offset].set_title(f"{textwrap.fill(test, 24)}\n{which}", fontsize=7)
         for ax in axes[r]:
             ax.set_xticks([])
             ax.set_yticks([])
-    fig.suptitle("Sanity check: maps of the trained model against a randomised one (Spearman rho)", fontsize=10)
+    fig.suptitle("Sanity check: maps of the trained model against a randomised one (Spearman rho)", fontsize=10,
+                 y=1.0, va="bottom")  # above the panels' titles  # fmt: skip
     _save(fig, filename)
