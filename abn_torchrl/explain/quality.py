@@ -38,7 +38,7 @@ from abn_torchrl.explain.quality_figures import save_causal_curves, save_salienc
 from abn_torchrl.explain.saliency import gaussian_blur, make_saliency
 from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
-from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, upsample
 from abn_torchrl.transforms.segmentation import class_image
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
@@ -276,7 +276,8 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
     """Spearman correlation between each method's maps and those of a randomised model: (a) the
     branch re-initialised; (b) the DQN trunk re-initialised and a branch retrained on its actions;
     VisualBackProp and Grad-CAM on the randomised-trunk DQN. Over the first ``sanity.states``
-    states; the maps of the states ``picks`` are returned for the figure."""
+    states; the maps of the states ``picks`` are returned for the figure. ``feature_mean`` correlates the
+    trained and the re-initialised branch's maps with the channel mean of the features they read."""
     s, seed = cfg.explain.sanity, cfg.seed
     n = min(s.states, len(images))
     images, subgoals = torch.cat([images[:n], images[picks]]), torch.cat([subgoals[:n], subgoals[picks]])
@@ -295,15 +296,23 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
         "visual_backprop: DQN trunk randomised": ("visual_backprop", (dqn, None), (random_dqn, None)),
         "grad_cam: DQN trunk randomised": ("grad_cam", (dqn, None), (random_dqn, None)),
     }
-    pairs, result = {}, {"retrained_branch_agreement": history[-1]["val_agreement"], "tests": {}}
+    maps, result = {}, {"retrained_branch_agreement": history[-1]["val_agreement"], "tests": {}}
     for test, (method, original, randomised) in tests.items():
-        maps = [saliency_maps(make_saliency(method, *models, seed=seed), images, subgoals)[0]
-                for models in (original, randomised)]  # fmt: skip
-        rho = spearman_per_map(maps[0][:n], maps[1][:n])
-        result["tests"][test] = {"spearman_mean": float(rho.mean()), "spearman_median": float(np.median(rho)),
-                                 "abs_spearman_mean": float(np.abs(rho).mean()), "states": n}  # fmt: skip
-        pairs[test] = (maps[0][n:].numpy(), maps[1][n:].numpy())
-    return result | {"figure_pairs": pairs}
+        maps[test] = [saliency_maps(make_saliency(method, *models, seed=seed), images, subgoals)[0]
+                      for models in (original, randomised)]  # fmt: skip
+        result["tests"][test] = rho_summary(spearman_per_map(maps[test][0][:n], maps[test][1][:n]))
+    # what any branch inherits: where the features it reads are large, with no branch at all
+    with torch.no_grad():
+        feature_mean = upsample(dqn.features(images[:n], subgoals[:n]).mean(dim=-3), images.shape[-1])
+    branches = zip(("trained", "re-initialised"), maps["attention: branch randomised"], strict=True)
+    result["feature_mean"] = {which: rho_summary(spearman_per_map(m[:n], feature_mean)) for which, m in branches}
+    return result | {"figure_pairs": {test: (a[n:].numpy(), b[n:].numpy()) for test, (a, b) in maps.items()}}
+
+
+def rho_summary(rho: np.ndarray) -> dict:
+    """Mean, median and mean absolute value of per-map Spearman correlations."""
+    return {"spearman_mean": float(rho.mean()), "spearman_median": float(np.median(rho)),
+            "abs_spearman_mean": float(np.abs(rho).mean()), "states": len(rho)}  # fmt: skip
 
 
 def pooled_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray], cfg: ExplainJob) -> tuple[dict, dict]:
@@ -520,6 +529,11 @@ def sanity_table(sanity: dict) -> str:
             )
     lines += ["", "Validation agreement of the branch retrained on the randomised-trunk DQN: " + ", ".join(
         f"{run} {r['retrained_branch_agreement']:.3f}" for run, r in sanity.items())]  # fmt: skip
+    lines += ["", "What a branch inherits from its input: mean |rho| of the attention map with the channel mean of the "
+              "DQN features the branch reads (no branch at all), for the trained and the re-initialised branch: " +
+              ", ".join(f"{run} {r['feature_mean']['trained']['abs_spearman_mean']:.3f} and "
+                        f"{r['feature_mean']['re-initialised']['abs_spearman_mean']:.3f}" for run, r in sanity.items()
+                        if "feature_mean" in r)]  # fmt: skip
     return "\n".join(lines) + "\n"
 
 

@@ -60,9 +60,11 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
     assert not np.array_equal(insertion[0], insertion[-1])  # and insertion starts elsewhere: at the blurred images
     assert saved["runs"]["a"]["states"] == 40 and set(saved["sanity"]) == {"a", "b"}
     assert 4 <= saved["runs"]["a"]["episodes"] <= 40  # at most 10 states from one episode
-    for test in saved["sanity"]["a"]["tests"].values():
+    sanity = saved["sanity"]["a"]
+    for test in [*sanity["tests"].values(), *sanity["feature_mean"].values()]:
         assert -1 <= test["spearman_mean"] <= 1 and test["states"] == 20
         assert abs(test["spearman_mean"]) <= test["abs_spearman_mean"] <= 1
+    assert set(sanity["feature_mean"]) == {"trained", "re-initialised"}
     for method in METHODS:
         runs_means = [saved["auc_per_run"][r][method]["deletion"]["dqn_probability"] for r in ("a", "b")]
         assert all(x["low"] <= x["mean"] <= x["high"] for x in runs_means)
