@@ -251,6 +251,7 @@ class SanityConfig:
     """``explain.sanity``: the randomisation test's retrained branch (checked by :class:`ExplainConfig`)."""
 
     states: int = MISSING
+    draws: int = MISSING
     frames: int = MISSING
     epochs: int = MISSING
     milestones: list[int] = MISSING
@@ -316,7 +317,7 @@ class ExplainConfig:
             raise ValueError(f"explain.ground_truth.dilation must be a number of pixels >= 0, got {g.dilation!r}")
         _above_zero(g, "explain.ground_truth", "max_distance_m")
         s = self.sanity
-        _positive(s, "explain.sanity", "states epochs")
+        _positive(s, "explain.sanity", "states draws epochs")
         require_collected_frames(s.frames, "explain.sanity.frames")
         _milestones(s.milestones, s.epochs, "explain.sanity.milestones", "explain.sanity.epochs")
 

@@ -276,8 +276,10 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
     """Spearman correlation between each method's maps and those of a randomised model: (a) the
     branch re-initialised; (b) the DQN trunk re-initialised and a branch retrained on its actions;
     VisualBackProp and Grad-CAM on the randomised-trunk DQN. Over the first ``sanity.states``
-    states; the maps of the states ``picks`` are returned for the figure. ``feature_mean`` correlates the
-    trained and the re-initialised branch's maps with the channel mean of the features they read."""
+    states; the maps of the states ``picks`` are returned for the figure. The branch is re-initialised
+    ``sanity.draws`` times (seeds ``seed + k``; the figure and the row's own numbers are the first draw's), and
+    ``draws`` holds every draw's correlation. ``feature_mean`` correlates the trained and the first re-initialised
+    branch's maps with the channel mean of the features they read."""
     s, seed = cfg.explain.sanity, cfg.seed
     n = min(s.states, len(images))
     images, subgoals = torch.cat([images[:n], images[picks]]), torch.cat([subgoals[:n], subgoals[picks]])
@@ -290,8 +292,9 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
     train, val = split_by_episode(dataset, cfg.distill.val_fraction, seed)
     settings = OmegaConf.to_container(cfg.distill) | {"epochs": s.epochs, "milestones": list(s.milestones)}
     random_branch, history = train_branch(random_dqn, train, val, OmegaConf.create(settings), seed)
+    redrawn = [reinitialised(branch, seed + k).eval() for k in range(s.draws)]
     tests = {
-        "attention: branch randomised": ("attention", (dqn, branch), (dqn, reinitialised(branch, seed).eval())),
+        "attention: branch randomised": ("attention", (dqn, branch), (dqn, redrawn[0])),
         "attention: DQN trunk randomised, branch retrained": ("attention", (dqn, branch), (random_dqn, random_branch)),
         "visual_backprop: DQN trunk randomised": ("visual_backprop", (dqn, None), (random_dqn, None)),
         "grad_cam: DQN trunk randomised": ("grad_cam", (dqn, None), (random_dqn, None)),
@@ -301,6 +304,18 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
         maps[test] = [saliency_maps(make_saliency(method, *models, seed=seed), images, subgoals)[0]
                       for models in (original, randomised)]  # fmt: skip
         result["tests"][test] = rho_summary(spearman_per_map(maps[test][0][:n], maps[test][1][:n]))
+    # one re-initialisation is one draw of a wide distribution: the branch test's |rho| over every draw
+    trained = maps["attention: branch randomised"][0][:n]
+    per_draw = [result["tests"]["attention: branch randomised"]] + [
+        rho_summary(spearman_per_map(trained, saliency_maps(make_saliency("attention", dqn, b), images[:n],
+                                                            subgoals[:n])[0]))
+        for b in redrawn[1:]
+    ]  # fmt: skip
+    absolute = np.array([d["abs_spearman_mean"] for d in per_draw])
+    result["tests"]["attention: branch randomised"]["draws"] = {
+        "spearman_mean": [d["spearman_mean"] for d in per_draw], "abs_spearman_mean": absolute.tolist(),
+        "abs_spearman_median": float(np.median(absolute)), "abs_spearman_min": float(absolute.min()),
+        "abs_spearman_max": float(absolute.max())}  # fmt: skip
     # what any branch inherits: where the features it reads are large, with no branch at all
     with torch.no_grad():
         feature_mean = upsample(dqn.features(images[:n], subgoals[:n]).mean(dim=-3), images.shape[-1])
@@ -519,13 +534,16 @@ def sanity_table(sanity: dict) -> str:
     lines = ["## Sanity check: Spearman correlation of maps with those of a randomised model", "",
              "A faithful method loses the correlation (|rho| near 0) when the model it explains is randomised; "
              "a strongly negative rho is an inverted ranking, not a lost one.", "",
-             "| run | test | mean rho | median rho | mean abs rho | states |",
-             "|---|---|---:|---:|---:|---:|"]  # fmt: skip
+             "| run | test | mean rho | median rho | mean abs rho | mean abs rho over draws: median (range) | states |",
+             "|---|---|---:|---:|---:|---:|---:|"]  # fmt: skip
     for run, result in sanity.items():
         for test, r in result["tests"].items():
+            d = r.get("draws")
+            over_draws = (f"{d['abs_spearman_median']:.3f} ({d['abs_spearman_min']:.3f}-{d['abs_spearman_max']:.3f}, "
+                          f"{len(d['abs_spearman_mean'])} draws)" if d else "-")  # fmt: skip
             lines.append(
                 f"| {run} | {test} | {r['spearman_mean']:.3f} | {r['spearman_median']:.3f} | "
-                f"{r['abs_spearman_mean']:.3f} | {r['states']} |"
+                f"{r['abs_spearman_mean']:.3f} | {over_draws} | {r['states']} |"
             )
     lines += ["", "Validation agreement of the branch retrained on the randomised-trunk DQN: " + ", ".join(
         f"{run} {r['retrained_branch_agreement']:.3f}" for run, r in sanity.items())]  # fmt: skip

@@ -20,6 +20,8 @@ perturbation_blur_sigma: 3.0  # ... blends in the image blurred with sigma 3 px 
 perturbation_stride: 4     # ... centred every 4 px
 sanity:
   states: 200              # held-out states whose maps are compared with the randomised model's
+  draws: 10                # re-initialisations of the branch (torch seeds seed, seed + 1, ...): one draw's |rho| ranged
+                           # 0.17-0.78 on one agent (benchmarks/sanity_inheritance.py), so the test reports their median
   frames: 5000             # states to retrain a branch on the DQN with a randomised trunk (at most 500 or a multiple of 500)
   epochs: 30               # with distill's optimiser settings
   milestones: [15, 22]     # lr / 10 at these epochs (increasing, below epochs)

@@ -19,7 +19,7 @@ from abn_torchrl.transforms.segmentation import class_image
 SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_states_per_episode=10",
          "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
-         "explain.sanity.states=20", "explain.sanity.frames=100", "explain.sanity.epochs=2",
+         "explain.sanity.states=20", "explain.sanity.draws=3", "explain.sanity.frames=100", "explain.sanity.epochs=2",
          "explain.sanity.milestones=[1]", "explain.ground_truth.states=12", "explain.ground_truth.max_episodes=6",
          "explain.ground_truth.max_per_episode=4"]  # fmt: skip
 
@@ -65,6 +65,10 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
         assert -1 <= test["spearman_mean"] <= 1 and test["states"] == 20
         assert abs(test["spearman_mean"]) <= test["abs_spearman_mean"] <= 1
     assert set(sanity["feature_mean"]) == {"trained", "re-initialised"}
+    draws = sanity["tests"]["attention: branch randomised"]["draws"]
+    assert len(draws["abs_spearman_mean"]) == 3 and len(set(draws["abs_spearman_mean"])) > 1  # three other branches
+    assert draws["abs_spearman_mean"][0] == sanity["tests"]["attention: branch randomised"]["abs_spearman_mean"]
+    assert draws["abs_spearman_min"] <= draws["abs_spearman_median"] <= draws["abs_spearman_max"]
     for method in METHODS:
         runs_means = [saved["auc_per_run"][r][method]["deletion"]["dqn_probability"] for r in ("a", "b")]
         assert all(x["low"] <= x["mean"] <= x["high"] for x in runs_means)
@@ -150,6 +154,7 @@ BAD = [("explain.step=0", "explain.step"), ("explain.methods=[attention,lime]", 
        ("explain.states=5000", "explain.collected_frames"),
        ("explain.max_states_per_episode=0", "explain.max_states_per_episode"),
        ("explain.sanity.epochs=0", "explain.sanity.epochs"),
+       ("explain.sanity.draws=0", "explain.sanity.draws"),
        ("explain.sanity.frames=700", "explain.sanity.frames"),
        ("explain.ground_truth.states=1", "explain.ground_truth.states"),
        ("explain.ground_truth.dilation=-1", "explain.ground_truth.dilation"),
