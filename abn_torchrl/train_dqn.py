@@ -44,7 +44,7 @@ from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
-from abn_torchrl.transforms import StallTermination, WorkerMultiStep, split_streams
+from abn_torchrl.transforms import StallTermination, WorkerMultiStep, ended_by_stall, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
@@ -341,10 +341,10 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
     state.frames += batch.numel()
     learner.egreedy.step(batch.numel())
     done = batch["next", "done"].squeeze(-1)
-    ended = {key: batch["next", key][done].squeeze(-1) for key in ("success", "collision", "terminated")}
-    recent["success"].extend(ended["success"].tolist())
-    recent["collision"].extend(ended["collision"].tolist())
-    recent["stall_end"].extend((ended["terminated"] & ~ended["success"] & ~ended["collision"]).tolist())
+    ended = batch["next"][done]
+    recent["success"].extend(ended["success"].squeeze(-1).tolist())
+    recent["collision"].extend(ended["collision"].squeeze(-1).tolist())
+    recent["stall_end"].extend(ended_by_stall(ended).squeeze(-1).tolist())
     recent["return"].extend(batch["next", "episode_reward"][done].squeeze(-1).tolist())
     if recent["success"] and done.any():
         logger.log_scalar("train_success_rate", float(np.mean(recent["success"])), step=state.frames)

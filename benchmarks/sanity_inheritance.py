@@ -9,8 +9,8 @@ The sanity check (``python -m abn_torchrl.explain``) asks the first pair to be n
 map also follows the feature mean, what survives the re-initialisation is the trunk's structure, not the
 branch's. Episodes from ``--seed`` on: by default those the explanation study draws its states from
 (``seeds.explain``), the states its sanity check uses. The re-initialisation is drawn ``--reinit-seeds`` times
-(torch seeds 0, 1, ...): the pairs are printed for the first draw, and the trained-against-re-initialised
-correlation for every draw, since the sanity check draws once.
+(torch seeds 0, 1, ...), as the study's ``explain.sanity.draws`` does; the feature-mean correlations are printed
+for the first draw.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ from omegaconf import OmegaConf
 
 from abn_torchrl.agents import load_branch, load_dqn, load_dqn_network
 from abn_torchrl.envs import make_env
-from abn_torchrl.explain.sanity import reinitialised, spearman_per_map
-from abn_torchrl.modules import ExplainedQNetwork, upsample
+from abn_torchrl.explain.sanity import feature_mean_maps, redrawn_branch_correlations, reinitialised, spearman_per_map
+from abn_torchrl.modules import ExplainedQNetwork
 
 
 def main() -> None:
@@ -50,25 +50,19 @@ def main() -> None:
         subgoals.append(rollout["subgoal_features"])
     images, subgoals = torch.cat(images)[: args.states], torch.cat(subgoals)[: args.states]
     with torch.no_grad():
-        maps = {
-            "trained branch": ExplainedQNetwork(dqn, branch).eval()(images, subgoals)[-1],
-            "re-initialised branch": ExplainedQNetwork(dqn, reinitialised(branch, 0)).eval()(images, subgoals)[-1],
-            "feature mean": upsample(dqn.features(images, subgoals).mean(dim=-3), images.shape[-1]),
-        }
+        trained = ExplainedQNetwork(dqn, branch).eval()(images, subgoals)[-1]
+    draws = redrawn_branch_correlations(dqn, branch, trained, images, subgoals, list(range(args.reinit_seeds)))
+    with torch.no_grad():
+        first_draw = ExplainedQNetwork(dqn, reinitialised(branch, 0)).eval()(images, subgoals)[-1]
+    feature_mean = feature_mean_maps(dqn, images, subgoals)
     last = args.seed + args.episodes - 1
     print(f"{len(images)} states of {args.episodes} greedy episodes (seeds {args.seed}-{last})")
-    names = list(maps)
-    for i, a in enumerate(names):
-        for b in names[i + 1 :]:
-            rho = spearman_per_map(maps[a], maps[b])
-            print(f"{a} vs {b}: mean rho {rho.mean():.3f}, mean |rho| {np.abs(rho).mean():.3f}")
-    draws = []
-    for reinit_seed in range(args.reinit_seeds):
-        with torch.no_grad():
-            other = ExplainedQNetwork(dqn, reinitialised(branch, reinit_seed)).eval()(images, subgoals)[-1]
-        rho = spearman_per_map(maps["trained branch"], other)
-        draws.append((float(rho.mean()), float(np.abs(rho).mean())))
-    means, absolute = np.array(draws).T
+    for name, a, b in (("trained branch vs feature mean", trained, feature_mean),
+                       ("re-initialised branch (draw 0) vs feature mean", first_draw, feature_mean)):  # fmt: skip
+        rho = spearman_per_map(a, b)
+        print(f"{name}: mean rho {rho.mean():.3f}, mean |rho| {np.abs(rho).mean():.3f}")
+    means = np.array([rho.mean() for rho in draws])
+    absolute = np.array([np.abs(rho).mean() for rho in draws])
     signed = " ".join(f"{m:+.2f}" for m in means)
     print(f"trained vs re-initialised over {args.reinit_seeds} draws: mean rho {signed}; mean |rho| median "
           f"{np.median(absolute):.3f}, range {absolute.min():.3f}-{absolute.max():.3f}")  # fmt: skip

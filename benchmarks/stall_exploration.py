@@ -19,6 +19,7 @@ from tqdm import tqdm
 
 from abn_torchrl.config import CONF_DIR
 from abn_torchrl.train_dqn import make_training_env
+from abn_torchrl.transforms import ended_by_stall
 
 
 def outcomes(env_cfg: dict, limit: int, episodes: int, seed: int) -> dict:
@@ -38,10 +39,8 @@ def outcomes(env_cfg: dict, limit: int, episodes: int, seed: int) -> dict:
             ended["success"] += 1
         elif td["collision"].item():
             ended["collision"] += 1
-        elif td["terminated"].item():
-            ended["stall"] += 1
         else:
-            ended["time-out"] += 1
+            ended["stall" if ended_by_stall(td).item() else "time-out"] += 1
         lengths.append(steps)
     return {key: count / episodes for key, count in ended.items()} | {"mean_length": statistics.mean(lengths)}
 

@@ -36,9 +36,15 @@ from abn_torchrl.explain.metrics import INSERTION_BLUR_SIGMA, auc, causal_curve
 from abn_torchrl.explain.paper_figures import SIDES, nearest_obstacle_masks, side_of, subgoal_sweep, thirds_by_action
 from abn_torchrl.explain.quality_figures import save_causal_curves, save_saliency_grid, save_sanity_maps
 from abn_torchrl.explain.saliency import gaussian_blur, make_saliency
-from abn_torchrl.explain.sanity import reinitialised, spearman_per_map, with_random_trunk
+from abn_torchrl.explain.sanity import (
+    feature_mean_maps,
+    redrawn_branch_correlations,
+    reinitialised,
+    spearman_per_map,
+    with_random_trunk,
+)
 from abn_torchrl.explain.statistics import bootstrap_mean, paired_comparison
-from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, upsample
+from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork
 from abn_torchrl.transforms.segmentation import class_image
 
 SCORES = ["dqn_accuracy", "dqn_probability", "branch_accuracy", "branch_probability"]
@@ -292,9 +298,8 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
     train, val = split_by_episode(dataset, cfg.distill.val_fraction, seed)
     settings = OmegaConf.to_container(cfg.distill) | {"epochs": s.epochs, "milestones": list(s.milestones)}
     random_branch, history = train_branch(random_dqn, train, val, OmegaConf.create(settings), seed)
-    redrawn = [reinitialised(branch, seed + k).eval() for k in range(s.draws)]
     tests = {
-        "attention: branch randomised": ("attention", (dqn, branch), (dqn, redrawn[0])),
+        "attention: branch randomised": ("attention", (dqn, branch), (dqn, reinitialised(branch, seed).eval())),
         "attention: DQN trunk randomised, branch retrained": ("attention", (dqn, branch), (random_dqn, random_branch)),
         "visual_backprop: DQN trunk randomised": ("visual_backprop", (dqn, None), (random_dqn, None)),
         "grad_cam: DQN trunk randomised": ("grad_cam", (dqn, None), (random_dqn, None)),
@@ -306,19 +311,15 @@ def sanity_check(dqn: NavQNetwork, branch: AttentionBranch, env_cfg: dict, image
         result["tests"][test] = rho_summary(spearman_per_map(maps[test][0][:n], maps[test][1][:n]))
     # one re-initialisation is one draw of a wide distribution: the branch test's |rho| over every draw
     trained = maps["attention: branch randomised"][0][:n]
-    per_draw = [result["tests"]["attention: branch randomised"]] + [
-        rho_summary(spearman_per_map(trained, saliency_maps(make_saliency("attention", dqn, b), images[:n],
-                                                            subgoals[:n])[0]))
-        for b in redrawn[1:]
-    ]  # fmt: skip
+    seeds = [seed + k for k in range(1, s.draws)]  # the first draw (seed) is the test's own row
+    others = redrawn_branch_correlations(dqn, branch, trained, images[:n], subgoals[:n], seeds)
+    per_draw = [result["tests"]["attention: branch randomised"], *map(rho_summary, others)]
     absolute = np.array([d["abs_spearman_mean"] for d in per_draw])
     result["tests"]["attention: branch randomised"]["draws"] = {
         "spearman_mean": [d["spearman_mean"] for d in per_draw], "abs_spearman_mean": absolute.tolist(),
         "abs_spearman_median": float(np.median(absolute)), "abs_spearman_min": float(absolute.min()),
         "abs_spearman_max": float(absolute.max())}  # fmt: skip
-    # what any branch inherits: where the features it reads are large, with no branch at all
-    with torch.no_grad():
-        feature_mean = upsample(dqn.features(images[:n], subgoals[:n]).mean(dim=-3), images.shape[-1])
+    feature_mean = feature_mean_maps(dqn, images[:n], subgoals[:n])  # what any branch inherits: where the trunk fires
     branches = zip(("trained", "re-initialised"), maps["attention: branch randomised"], strict=True)
     result["feature_mean"] = {which: rho_summary(spearman_per_map(m[:n], feature_mean)) for which, m in branches}
     return result | {"figure_pairs": {test: (a[n:].numpy(), b[n:].numpy()) for test, (a, b) in maps.items()}}

@@ -10,6 +10,8 @@ import torch
 from scipy.stats import rankdata
 from torch import nn
 
+from abn_torchrl.modules import ExplainedQNetwork, upsample
+
 
 def reinitialised(module: nn.Module, seed: int) -> nn.Module:
     """A copy of ``module`` with every layer's parameters drawn afresh from its default init."""
@@ -41,3 +43,23 @@ def spearman_per_map(maps: torch.Tensor, other: torch.Tensor) -> np.ndarray:
     a, b = a - a.mean(1, keepdims=True), b - b.mean(1, keepdims=True)
     norm = np.sqrt((a**2).sum(1) * (b**2).sum(1))
     return np.divide((a * b).sum(1), norm, out=np.zeros(len(a)), where=norm > 0)
+
+
+def redrawn_branch_correlations(dqn: nn.Module, branch: nn.Module, trained_maps: torch.Tensor, images: torch.Tensor,
+                                subgoals: torch.Tensor, seeds: list[int]) -> list[np.ndarray]:  # fmt: skip
+    """Spearman rho per state between the ``trained_maps`` (the attention maps of ``branch``) and those of the branch
+    re-initialised with each of ``seeds``: one list entry per draw, since one draw of a random branch is one sample
+    of a wide distribution (docs/explain.md, "One re-initialisation is one draw")."""
+    rhos = []
+    for seed in seeds:
+        with torch.no_grad():
+            maps = ExplainedQNetwork(dqn, reinitialised(branch, seed)).eval()(images, subgoals)[-1]
+        rhos.append(spearman_per_map(trained_maps, maps))
+    return rhos
+
+
+def feature_mean_maps(dqn: nn.Module, images: torch.Tensor, subgoals: torch.Tensor) -> torch.Tensor:
+    """The channel mean of the DQN features an attention branch reads, upsampled like its maps: where a branch's
+    map follows it, the map shows where the trunk fires, whatever the branch learned."""
+    with torch.no_grad():
+        return upsample(dqn.features(images, subgoals).mean(dim=-3), images.shape[-1])

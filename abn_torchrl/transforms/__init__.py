@@ -7,7 +7,7 @@ from abn_torchrl.transforms.previous_action import PreviousAction
 from abn_torchrl.transforms.segmentation import CLASS_COLORS, ENCODINGS, SegmentationToImage
 from abn_torchrl.transforms.segnet import SegNetSegmentation
 from abn_torchrl.transforms.stall_meter import StallMeter
-from abn_torchrl.transforms.stall_termination import StallTermination
+from abn_torchrl.transforms.stall_termination import StallTermination, ended_by_stall
 from abn_torchrl.transforms.subgoal import SubgoalEncoding
 
 __all__ = [
@@ -24,6 +24,7 @@ __all__ = [
     "StallTermination",
     "SubgoalEncoding",
     "WorkerMultiStep",
+    "ended_by_stall",
     "newest_frame",
     "split_streams",
 ]

@@ -8,6 +8,7 @@ from torchrl.envs import check_env_specs
 
 from abn_torchrl.envs import make_env
 from abn_torchrl.train_dqn import make_training_env
+from abn_torchrl.transforms import ended_by_stall
 
 LIMIT, PENALTY = 4, -15.0
 CFG = {"input": "semantic", "layout": ["empty_room"], "image_size": 16, "planner_iterations": 300,
@@ -22,6 +23,7 @@ def test_turning_in_place_ends_the_episode_at_the_limit_with_the_penalty_and_a_r
     assert rollout.shape == (LIMIT,)
     assert rollout["next", "terminated"][:, 0].tolist() == [False] * (LIMIT - 1) + [True]
     assert not rollout["next", "truncated"].any() and not rollout["next", "collision"].any()
+    assert ended_by_stall(rollout["next"])[:, 0].tolist() == [False] * (LIMIT - 1) + [True]
     torch.testing.assert_close(rollout["next", "reward"][:, 0], torch.tensor([-0.05] * (LIMIT - 1) + [PENALTY - 0.05]))
     torch.testing.assert_close(rollout["next", "episode_reward"][-1], torch.tensor([PENALTY - 0.05 * LIMIT]))
     again = env.reset()
