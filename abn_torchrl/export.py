@@ -40,6 +40,11 @@ def describe_training(state: dict) -> list[str]:
     if train.get("stall_limit"):
         lines += [f"- training episodes ended after {train['stall_limit']} steps within 0.5 m, reward "
                   f"{train['stall_penalty']:g} (`train.stall_limit`)"]  # fmt: skip
+    demos = train.get("demos", {})
+    if demos.get("frames"):
+        lines += [f"- DQfD: {demos['frames']} oracle steps as demonstrations, {demos['ratio']:g} of every batch, "
+                  f"large margin {demos['margin']:g} x {demos['weight']:g}, {demos['pretrain_updates']} pre-training "
+                  "updates (`train.demos`)"]  # fmt: skip
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 

@@ -71,6 +71,7 @@ class SeedsConfig:
     segnet_train: int = MISSING
     segnet_val: int = MISSING
     explain: int = MISSING
+    demos: int = MISSING
 
     def __post_init__(self) -> None:
         require_ordered_seeds({f.name: getattr(self, f.name) for f in fields(self)})
@@ -85,6 +86,17 @@ class RayConfig:
     cpus_per_worker: float = MISSING
     start_timeout_s: float = MISSING
     runtime_env: dict[str, Any] | None = MISSING
+
+
+@dataclass
+class DemosConfig:
+    """``train.demos``: DQfD's oracle demonstrations (checked by :class:`TrainConfig`)."""
+
+    frames: int = MISSING
+    ratio: float = MISSING
+    margin: float = MISSING
+    weight: float = MISSING
+    pretrain_updates: int = MISSING
 
 
 @dataclass
@@ -127,6 +139,7 @@ class TrainConfig:
     stall_limit: int = MISSING
     stall_penalty: float = MISSING
     save_replay: bool = MISSING
+    demos: DemosConfig = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.collectors import COLLECTORS
@@ -166,6 +179,26 @@ class TrainConfig:
             raise ValueError("train.logger=tensorboard needs the tensorboard package: pip install tensorboard")
         if self.collector == "ray":
             self._check_ray()
+        if self.demos.frames:
+            self._check_demos()
+
+    def _check_demos(self) -> None:
+        d = self.demos
+        require_positive_int(d.frames, "train.demos.frames")
+        if not 0 < d.ratio < 1:
+            raise ValueError(f"train.demos.ratio must be in (0, 1): the share of a batch from the demonstrations, "
+                             f"got {d.ratio!r}")  # fmt: skip
+        if not 1 <= round(self.batch_size * d.ratio) < self.batch_size:
+            raise ValueError(f"train.demos.ratio ({d.ratio}) x train.batch_size ({self.batch_size}) must round to at "
+                             "least one and fewer than all transitions of a batch")  # fmt: skip
+        _above_zero(d, "train.demos", "margin")
+        if require_number(d.weight, "train.demos.weight") < 0:
+            raise ValueError(f"train.demos.weight must be >= 0, got {d.weight!r}")
+        if d.pretrain_updates < 0:
+            raise ValueError(f"train.demos.pretrain_updates must be >= 0, got {d.pretrain_updates!r}")
+        if self.prioritized_replay:
+            raise ValueError("train.demos with train.prioritized_replay: the priorities would cover the agent's "
+                             "transitions only; use one of them")  # fmt: skip
 
     def _check_ray(self) -> None:
         """Every collector actor must fit on a Ray started here, or it would wait forever (on a cluster,

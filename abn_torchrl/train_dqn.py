@@ -39,10 +39,11 @@ from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.data import ProportionalSampler, load_replay, replay_dir, save_replay
+from abn_torchrl.data import ProportionalSampler, load_replay, oracle_demonstrations, replay_dir, save_replay
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
+from abn_torchrl.objectives import LargeMarginLoss
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
 from abn_torchrl.transforms import StallTermination, WorkerMultiStep, ended_by_stall, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
@@ -53,7 +54,7 @@ IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
 CURVES = ["train_episode_return", "train_success_rate", "train_collision_rate", "train_stall_end_rate", "train_loss",
-          "epsilon", "eval_success_rate", "eval_spl"]  # fmt: skip
+          "demo_agreement", "epsilon", "eval_success_rate", "eval_spl"]  # fmt: skip
 # a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
 # RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
 TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
@@ -175,7 +176,9 @@ def unpack_images(transitions: TensorDictBase) -> TensorDictBase:
 class Learner:
     """The DQN's torchrl pieces: Q-value actor, epsilon-greedy exploration, ``DQNLoss`` with its
     target updater, Adam, and the replay buffer fed with n-step transitions per worker stream (images
-    stored as uint8 unless ``train.replay_images=float32``)."""
+    stored as uint8 unless ``train.replay_images=float32``). With ``train.demos.frames`` (DQfD) a second
+    buffer holds the oracle's n-step transitions: every replayed batch draws ``train.demos.ratio`` of its
+    transitions from it, and those also get the large-margin loss on the oracle's actions."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
@@ -193,34 +196,57 @@ class Learner:
         storage = LazyTensorStorage(t.buffer_size)
         self.prioritized = t.prioritized_replay
         sampler = ProportionalSampler(t.buffer_size, t.priority_alpha, t.priority_beta) if self.prioritized else None
-        self.buffer = TensorDictReplayBuffer(storage=storage, sampler=sampler, batch_size=t.batch_size)
+        self.batch_size, self.demo_share = t.batch_size, round(t.batch_size * t.demos.ratio) if t.demos.frames else 0
+        self.buffer = TensorDictReplayBuffer(storage=storage, sampler=sampler,
+                                             batch_size=t.batch_size - self.demo_share)  # fmt: skip
         self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
         self.grad_clip = t.grad_clip
         self.compact = t.replay_images == "uint8"
+        self.demos = None
+        if t.demos.frames:
+            self.demos = TensorDictReplayBuffer(storage=LazyTensorStorage(t.demos.frames))
+            self.demo_multistep = WorkerMultiStep(t.n_steps, t.gamma)
+            self.margin, self.margin_weight = LargeMarginLoss(self.actor, t.demos.margin), t.demos.weight
 
-    def store(self, batch: TensorDictBase) -> None:
-        """Add a collector batch to the replay buffer as (n-step) transitions."""
+    def store(self, batch: TensorDictBase, demonstration: bool = False) -> None:
+        """Add a collector batch to the replay buffer (``demonstration``: to the demonstrations' buffer) as
+        (n-step) transitions."""
+        buffer, multistep = (self.demos, self.demo_multistep) if demonstration else (self.buffer, self.multistep)
         kept = batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS], TRAJ_KEY)
         for stream in split_streams(kept):
-            ready = self.multistep(stream)
+            ready = multistep(stream)
             if ready is not None:
                 transitions = ready.exclude("collector", *MULTISTEP_EXTRAS)
-                self.buffer.extend(pack_images(transitions) if self.compact else transitions)
+                buffer.extend(pack_images(transitions) if self.compact else transitions)
 
-    def update(self, steps: int) -> float:
-        """``steps`` optimiser steps on replayed batches, each followed by the target update; the last loss."""
+    def sample(self, demonstrations_only: bool = False) -> tuple[TensorDictBase, int]:
+        """A replayed batch and how many of its last transitions are demonstrations."""
+        if self.demos is None:
+            return self.buffer.sample(), 0
+        if demonstrations_only:
+            return self.demos.sample(self.batch_size), self.batch_size
+        return torch.cat([self.buffer.sample(), self.demos.sample(self.demo_share)]), self.demo_share
+
+    def update(self, steps: int, demonstrations_only: bool = False) -> dict[str, float]:
+        """``steps`` optimiser steps on replayed batches (``demonstrations_only``: DQfD's pre-training), each
+        followed by the target update; the last step's losses (and agreement with the demonstrations)."""
         for _ in range(steps):
-            batch = self.buffer.sample()
+            batch, n_demo = self.sample(demonstrations_only)
             batch = unpack_images(batch) if self.compact else batch
             loss_td = self.loss(batch)
+            loss, logged = loss_td["loss"], {"loss": loss_td["loss"].item()}
+            if n_demo:
+                margin = self.margin(batch[-n_demo:])
+                loss = loss + self.margin_weight * margin["loss_margin"]
+                logged |= {key: margin[key].item() for key in ("loss_margin", "demo_agreement")}
             self.optimizer.zero_grad()
-            loss_td["loss"].backward()
+            loss.backward()
             torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.grad_clip)
             self.optimizer.step()
             self.target.step()
             if self.prioritized:  # DQNLoss wrote the batch's squared TD errors
                 self.buffer.update_priority(batch["index"], batch["td_error"])
-        return loss_td["loss"].item()
+        return logged
 
     def state_dict(self) -> dict:
         return {"loss": self.loss.state_dict(), "optimizer": self.optimizer.state_dict(),
@@ -241,7 +267,7 @@ def save_run(path: Path, learner: Learner, state: TrainState, cfg: DictConfig) -
 def checkpoint_run(checkpoints: Path, learner: Learner, state: TrainState, cfg: DictConfig) -> None:
     """The run's resumable ``dqn.pt``, with ``train.save_replay`` the replay buffer beside it (saved first: a kill
     between the two leaves a buffer that the checkpoint does not match, and a resume then starts empty)."""
-    if cfg.train.save_replay:
+    if cfg.train.save_replay and len(learner.buffer):  # torchrl cannot dump an empty storage (DQfD's pre-training)
         save_replay(learner.buffer, replay_dir(checkpoints / "dqn.pt"), state.frames)
     save_run(checkpoints / "dqn.pt", learner, state, cfg)
 
@@ -356,9 +382,44 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
     if len(learner.buffer) < t.learning_starts:
         return 0.0
     started = time.perf_counter()
-    logger.log_scalar("train_loss", learner.update(t.updates_per_batch), step=state.frames)
+    logged = learner.update(t.updates_per_batch)
+    logger.log_scalar("train_loss", logged["loss"], step=state.frames)
+    if "demo_agreement" in logged:  # the greedy action's agreement with the oracle's on the replayed demonstrations
+        logger.log_scalar("demo_agreement", logged["demo_agreement"], step=state.frames)
     state.updates += t.updates_per_batch
     return time.perf_counter() - started
+
+
+def prepare_demonstrations(cfg: DictConfig, env_fn: partial, learner: Learner, state: TrainState,
+                           checkpoints: Path) -> None:  # fmt: skip
+    """DQfD's demonstrations (``train.demos``): the oracle's ``frames`` transitions in the training env from
+    ``seeds.demos``, collected once and kept in ``checkpoints/demonstrations/``; then, in a fresh run, the
+    ``pretrain_updates`` optimiser steps on them alone, checkpointed at 0 frames so a resume skips both. Both
+    count in the run's wall time."""
+    d, directory, began = cfg.train.demos, checkpoints / "demonstrations", time.perf_counter()
+    load_replay(learner.demos, directory, d.frames)  # the ones this run collected before, if any
+    if len(learner.demos):
+        print(f"demonstrations: {len(learner.demos)} transitions from {directory}")
+    else:
+        started, successes, episodes = time.perf_counter(), 0, 0
+        batches = oracle_demonstrations(partial(env_fn, seed=cfg.seeds.demos), d.frames, cfg.train.frames_per_batch)
+        for batch in tqdm(batches, desc="oracle demonstrations", total=-(-d.frames // cfg.train.frames_per_batch)):
+            learner.store(batch, demonstration=True)
+            done = batch["next", "done"].squeeze(-1)
+            episodes, successes = episodes + int(done.sum()), successes + int(batch["next", "success"][done].sum())
+        save_replay(learner.demos, directory, d.frames)
+        print(f"demonstrations: {len(learner.demos)} transitions of the oracle ({successes}/{episodes} episodes ended "
+              f"at the goal) in {time.perf_counter() - started:.0f} s, kept in {directory}")  # fmt: skip
+    if state.frames or state.updates or not d.pretrain_updates:
+        state.wall_time_s += time.perf_counter() - began
+        return
+    chunk = 100
+    for done in tqdm(range(0, d.pretrain_updates, chunk), desc="pre-training on demonstrations", unit="x100 updates"):
+        logged = learner.update(min(chunk, d.pretrain_updates - done), demonstrations_only=True)
+    state.updates, state.wall_time_s = d.pretrain_updates, state.wall_time_s + time.perf_counter() - began
+    print(f"pre-trained {d.pretrain_updates} updates: loss {logged['loss']:.3f}, margin {logged['loss_margin']:.3f}, "
+          f"agreement with the oracle {logged['demo_agreement']:.2f} (last batch)")  # fmt: skip
+    checkpoint_run(checkpoints, learner, state, cfg)
 
 
 def show_progress(progress: tqdm, frames: int, learner: Learner, state: TrainState, recent: dict[str, deque]) -> None:
@@ -384,10 +445,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
     evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints)
     collector = None
+    env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty)
+    if learner.demos is not None:
+        prepare_demonstrations(cfg, env_fn, learner, state, checkpoints)
     if t.frames > state.frames:
         # worker i runs env seed (seed + frames done + i): a resumed run draws fresh training episodes
         seeds = [{"seed": cfg.seed + state.frames + i} for i in range(t.num_workers)]
-        env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty)
         collector = make_collector(t.collector, env_fn, learner.explore, seeds, t.frames_per_batch,
                                    t.frames - state.frames, OmegaConf.to_container(t.ray, resolve=True))  # fmt: skip
 

@@ -17,6 +17,7 @@ from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkp
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
+from abn_torchrl.export import describe_training
 from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, train, unpack_images, validate
 
 TINY = [
@@ -86,6 +87,60 @@ def test_the_stall_termination_ends_random_training_episodes_and_their_outcomes_
     untouched = tmp_path / "without"
     train(compose_config("train_dqn", [*TINY, "train.frames=64", "train.num_workers=1"]), untouched)
     assert not (untouched / "logs" / "dqn" / "scalars" / "train_stall_end_rate.csv").exists()
+
+
+DEMOS = ["train.demos.frames=160", "train.demos.ratio=0.25", "train.demos.pretrain_updates=40"]
+
+
+def test_dqfd_pretrains_on_the_oracle_then_mixes_its_transitions_into_every_batch(compose_config, tmp_path, capsys):
+    cfg = compose_config("train_dqn", [*TINY, *DEMOS, "train.frames=128", "train.num_workers=1"])
+    check_config(cfg, validate)
+    summary = train(cfg, tmp_path)
+    out = capsys.readouterr().out
+    assert "demonstrations: " in out and "transitions of the oracle" in out and "pre-trained 40 updates" in out
+    kept = json.loads((tmp_path / "checkpoints" / "demonstrations" / "abn_meta.json").read_text())
+    assert kept == {"frames": 160, "transitions": 160}
+    assert summary["updates"] == 40 + 2 * 3  # pre-training, then 2 per batch from learning_starts (64, 96, 128 frames)
+    agreement = np.loadtxt(tmp_path / "logs" / "dqn" / "scalars" / "demo_agreement.csv", delimiter=",", ndmin=2)
+    assert agreement[:, 0].tolist() == [64, 96, 128] and ((agreement[:, 1] >= 0) & (agreement[:, 1] <= 1)).all()
+
+    resumed = compose_config("train_dqn", [*TINY, *DEMOS, "train.frames=160", "train.num_workers=1"])
+    assert train(resumed, tmp_path)["updates"] == summary["updates"] + 2
+    out = capsys.readouterr().out
+    assert f"transitions from {tmp_path / 'checkpoints' / 'demonstrations'}" in out  # kept: not collected again
+    assert "oracle" not in out and "pre-trained" not in out
+    assert "DQfD: 160 oracle steps" in "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
+
+
+def test_a_dqfd_batch_ends_in_its_share_of_demonstrations(compose_config):
+    cfg = compose_config("train_dqn", [*TINY, *DEMOS, "train.n_steps=1"])
+    learner = Learner(cfg)
+    rollout = make_env(dict(cfg.env), seed=0).rollout(32, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
+    learner.store(rollout.clone().set("action", torch.zeros(32, dtype=torch.long)).unsqueeze(0))
+    learner.store(rollout.clone().set("action", torch.full((32,), 2)).unsqueeze(0), demonstration=True)
+    batch, n_demo = learner.sample()
+    assert n_demo == 4 and batch["action"].tolist() == [0] * 12 + [2] * 4  # 0.25 of 16 from the demonstrations
+    batch, n_demo = learner.sample(demonstrations_only=True)
+    assert n_demo == 16 and batch["action"].tolist() == [2] * 16
+    assert set(learner.update(1)) == {"loss", "loss_margin", "demo_agreement"}
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["train.demos.ratio=1.0"], r"train\.demos\.ratio must be in \(0, 1\)"),
+        (["train.demos.ratio=0.005"], r"train\.demos\.ratio \(0\.005\) x train\.batch_size"),
+        (["train.demos.margin=0"], r"train\.demos\.margin must be positive"),
+        (["train.demos.weight=-1"], r"train\.demos\.weight must be >= 0"),
+        (["train.demos.pretrain_updates=-5"], r"train\.demos\.pretrain_updates must be >= 0"),
+        (["train.prioritized_replay=true"], r"train\.demos with train\.prioritized_replay"),
+        (["train.demos.frames=-1"], r"train\.demos\.frames must be a positive integer"),
+    ],
+)
+def test_bad_dqfd_configs_fail_fast_naming_the_key(compose_config, overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        check_config(compose_config("train_dqn", ["train.demos.frames=1000", *overrides]), validate)
 
 
 def test_max_minutes_stops_a_run_early_with_an_evaluated_checkpoint(compose_config, tmp_path):
@@ -229,7 +284,7 @@ def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compos
     for key in ("image", ("next", "image")):
         atol = 0 if exact else 0.5 / 255 + 1e-6  # half a step, plus float32 rounding at a step's middle
         torch.testing.assert_close(unpacked[key], rollout[key][index], atol=atol, rtol=0)
-    assert learner.update(1) > 0
+    assert learner.update(1)["loss"] > 0
 
 
 def test_prioritized_replay_draws_transitions_in_proportion_to_their_td_error(compose_config, monkeypatch):

@@ -12,3 +12,4 @@ distill: 3000000             # the attention branch's dataset
 segnet_train: 4000000        # the SegNet's training views
 segnet_val: 4100000          # the SegNet's held-out views
 explain: 5000000             # explanation quality (+200000 ground truth, +500000 the sanity check's retraining)
+demos: 6000000               # the oracle's demonstrations for DQfD (train.demos; one episode stream from here)

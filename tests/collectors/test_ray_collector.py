@@ -1,7 +1,6 @@
 """torchrl's RayCollector on a local Ray cluster started here: the same batches as MultiSyncCollector's,
-weights and epsilon reaching the remote workers, a short training through ``train.collector=ray``, actors
-that cannot get their CPUs failing within the start-up timeout, and a killed actor ending training with a
-checkpoint and a clear error."""
+weights and epsilon reaching the remote workers, actors that cannot get their CPUs failing within the start-up
+timeout, and a training through ``train.collector=ray`` that a killed actor ends with a checkpoint and a clear error."""
 
 from __future__ import annotations
 
@@ -75,15 +74,6 @@ def test_ray_batches_have_the_multisync_structure_and_follow_the_weights(compose
     assert (second["action"] == 2).all()
 
 
-def test_a_short_training_collects_with_ray(compose_config, local_ray, tmp_path):
-    cfg = compose_config("train_dqn", [*TINY, "train.collector=ray", "train.num_workers=1", "train.frames=128"])
-    check_config(cfg, validate)
-    summary = train(cfg, tmp_path)
-    assert summary["frames"] == 128 and summary["updates"] > 0
-    _, saved = load_dqn(tmp_path / "checkpoints" / "dqn.pt")
-    assert saved.train.collector == "ray"
-
-
 def test_actors_that_cannot_get_their_cpus_fail_within_the_start_timeout(compose_config, local_ray):
     # as on a cluster too small for them (with train.ray.address, validate cannot count its CPUs)
     cfg = compose_config("train_dqn", TINY)
@@ -100,8 +90,11 @@ def test_actors_that_cannot_get_their_cpus_fail_within_the_start_timeout(compose
         time.sleep(0.1)
 
 
-def test_a_killed_ray_actor_ends_training_with_a_checkpoint_and_a_clear_error(compose_config, local_ray, tmp_path,
-                                                                             monkeypatch):  # fmt: skip
+def test_a_training_collects_with_ray_and_a_killed_actor_ends_it_with_a_checkpoint_and_a_clear_error(
+    compose_config, local_ray, tmp_path, monkeypatch
+):
+    """A short training through ``train.collector=ray`` up to its first checkpoint (Ray actors take ~10 s each
+    to start, so one training serves both parts), then one actor killed."""
     collectors = []
 
     def keep(*args, **kwargs):
@@ -111,6 +104,7 @@ def test_a_killed_ray_actor_ends_training_with_a_checkpoint_and_a_clear_error(co
     monkeypatch.setattr(abn_torchrl.train_dqn, "make_collector", keep)
     every = ["train.checkpoint_every_frames=64", "train.eval_every_frames=100000"]
     cfg = compose_config("train_dqn", [*TINY, "train.collector=ray", "train.frames=100000", *every])
+    check_config(cfg, validate)
     checkpoint, killed = tmp_path / "checkpoints" / "dqn.pt", []
 
     def kill_an_actor_after_the_first_checkpoint():
@@ -126,4 +120,7 @@ def test_a_killed_ray_actor_ends_training_with_a_checkpoint_and_a_clear_error(co
     print(f"killed actor -> error in {time.monotonic() - killed[0]:.1f} s")
     assert killed and time.monotonic() - killed[0] < 60  # the bound: an error, never a hang
     stopped_at = int(re.search(r"training stopped at (\d+) frames", str(err.value)).group(1))
-    assert load_checkpoint(checkpoint, "dqn")["frames"] == stopped_at >= 64
+    saved = load_checkpoint(checkpoint, "dqn")
+    assert saved["frames"] == stopped_at >= 64 and saved["updates"] > 0
+    _, stored = load_dqn(checkpoint)
+    assert stored.train.collector == "ray"
