@@ -1,12 +1,13 @@
 """The test suite's wall time at two commits, on this machine in one sitting (a benchmark, not a test).
 
     python benchmarks/test_suite_time.py --before d385966 [--after HEAD] [--repeats 1] [--workers 0 auto]
-                                         [--out PATH]
+                                         [--before-workers 0] [--after-workers auto] [--out PATH]
 
 Each commit is checked out into a temporary git worktree and its own ``pytest`` runs there with this
 checkout's virtual environment (the worktree first on ``PYTHONPATH``, so its package and ``conf/`` are
 the ones tested). With ``--workers`` each commit runs once per pytest-xdist setting (``0``: in one
-process; ``auto``: one per core, what ``make test`` does). The runs alternate when repeated, so a
+process; ``auto``: one per core, what ``make test`` does); ``--before-workers`` / ``--after-workers`` give
+one commit its own setting (each as its ``make test`` ran). The runs alternate when repeated, so a
 change in the machine's load hits them all.
 Prints and writes the tests run, pytest's reported time, the wall time, their medians and the ratio,
 and the 15 slowest tests of each commit's last run.
@@ -56,10 +57,13 @@ def main() -> None:
     parser.add_argument("--after", default="HEAD", help="the later commit (default HEAD)")
     parser.add_argument("--repeats", type=int, default=1)
     parser.add_argument("--workers", nargs="+", default=["0"], help="pytest-xdist -n values to run each commit with")
+    parser.add_argument("--before-workers", nargs="+", help="-n values for the earlier commit (default: --workers)")
+    parser.add_argument("--after-workers", nargs="+", help="-n values for the later commit (default: --workers)")
     parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "benchmarks" / "test_suite_time.json")
     args = parser.parse_args()
     commits = {"before": args.before, "after": args.after}
-    setups = {f"{name}, -n {workers}": (name, workers) for name in commits for workers in args.workers}
+    workers_of = {"before": args.before_workers or args.workers, "after": args.after_workers or args.workers}
+    setups = {f"{name}, -n {workers}": (name, workers) for name in commits for workers in workers_of[name]}
     runs: dict[str, list[dict]] = {setup: [] for setup in setups}
     with tempfile.TemporaryDirectory() as scratch:
         worktrees = {}
