@@ -54,6 +54,7 @@ def test_seen_unseen_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segn
         f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}",
         "trials=2",
         "real_trials_in_table=1",
+        "baselines=[follower]",  # the oracle's rows plan RRT* on the true map each trial: the follower's row suffices
         f"real_proxy.segnet={tiny_segnet}",
         f"hydra.run.dir={tmp_path}",
     )

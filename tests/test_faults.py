@@ -59,8 +59,9 @@ def loss_steps(run: Path) -> np.ndarray:
 
 @pytest.mark.slow
 def test_a_run_killed_with_sigkill_resumes_to_the_same_frames_with_a_gap_free_loss_curve(tmp_path):
-    run, every = tmp_path / "run", 256
-    command = train_command(run, "train.frames=1280", "train.num_workers=1", f"train.checkpoint_every_frames={every}")
+    run, every, frames = tmp_path / "run", 128, 640
+    command = train_command(run, f"train.frames={frames}", "train.num_workers=1",
+                            f"train.checkpoint_every_frames={every}")  # fmt: skip
     first = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                              start_new_session=True)  # fmt: skip
     wait_for(run / "checkpoints" / "dqn.pt", first, timeout=300)
@@ -68,13 +69,13 @@ def test_a_run_killed_with_sigkill_resumes_to_the_same_frames_with_a_gap_free_lo
     first.wait(timeout=30)
     assert first.returncode == -signal.SIGKILL
     killed_at = load_checkpoint(run, "dqn")["frames"]
-    assert every <= killed_at < 1280 and not (run / "train.json").exists()
+    assert every <= killed_at < frames and not (run / "train.json").exists()
 
     subprocess.run(command, check=True, capture_output=True, timeout=300)  # same folder: resumes
-    assert load_checkpoint(run, "dqn")["frames"] == 1280
-    assert "1280" in (run / "train.json").read_text()
+    assert load_checkpoint(run, "dqn")["frames"] == frames
+    assert str(frames) in (run / "train.json").read_text()
     steps = loss_steps(run)
-    assert steps.min() <= killed_at and steps.max() == 1280
+    assert steps.min() <= killed_at and steps.max() == frames
     assert (np.diff(steps) > 0).all(), "steps logged twice: the killed run's rows after its checkpoint stayed"
     assert np.diff(steps).max() <= every
 

@@ -379,14 +379,17 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
         # in-process: at 8 updates per 32 frames this toy's greedy policy changes from batch to batch, and
         # multiasync's workers act one batch behind (measured: agreement 0.5 with the current weights, 0.94-1.0
         # with the last sync's), which this 8000-frame budget does not absorb
-        "model.hidden=32", "train.frames=8000", "train.num_workers=1", "train.collector=multisync",
+        "model.hidden=32", "train.frames=4000", "train.num_workers=1", "train.collector=multisync",
         "train.frames_per_batch=32",
-        "train.batch_size=32", "train.learning_starts=256", "train.updates_per_batch=8", "train.lr=1e-3",
-        "train.loss=l2", "train.eps_frames=4000", "train.eps_init=1.0", "train.eps_end=0.05",
+        # 2000 updates on 4000 frames: rendering took half of the 8000-frame version's time, and on `vm` the
+        # final greedy policy reached the goal in 4 of 4 runs (seeds 0-3) with these, in 2 of 4 with 8 updates
+        # per batch (1000 updates)
+        "train.batch_size=32", "train.learning_starts=256", "train.updates_per_batch=16", "train.lr=1e-3",
+        "train.loss=l2", "train.eps_frames=2000", "train.eps_init=1.0", "train.eps_end=0.05",
         # gamma 0.9 and a step cost widen the gap between forward and a turn (with 0.99 and no cost, a turn is
         # worth 0.99 of a forward step's value): on an AMD EPYC `vm` the final greedy policy reached the goal
         # with 0.99 and no cost in 0 of 2 runs (seed 0; seed 1 with an evaluation every 1000 frames), with
-        # these in 4 of 4 (seeds 0-3), 8000 frames each
+        # these in 4 of 4 (seeds 0-3)
         "train.gamma=0.9", "env.rewards.step=-1",
         "train.target_update_interval=50", "train.eval_episodes=5", "train.eval_every_frames=100000",
         "train.checkpoint_every_frames=100000",
