@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v29_memory_stall_dqfd/checkpoints/best.pt
+- trials=50
+- baselines=[]
