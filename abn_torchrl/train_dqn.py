@@ -235,7 +235,7 @@ class Learner:
             batch = unpack_images(batch) if self.compact else batch
             loss_td = self.loss(batch)
             loss, logged = loss_td["loss"], {"loss": loss_td["loss"].item()}
-            if n_demo:
+            if n_demo:  # a second forward of the demonstrations: DQNLoss keeps its Q-values to itself
                 margin = self.margin(batch[-n_demo:])
                 loss = loss + self.margin_weight * margin["loss_margin"]
                 logged |= {key: margin[key].item() for key in ("loss_margin", "demo_agreement")}
@@ -397,7 +397,11 @@ def prepare_demonstrations(cfg: DictConfig, env_fn: partial, learner: Learner, s
     ``pretrain_updates`` optimiser steps on them alone, checkpointed at 0 frames so a resume skips both. Both
     count in the run's wall time."""
     d, directory, began = cfg.train.demos, checkpoints / "demonstrations", time.perf_counter()
-    load_replay(learner.demos, directory, d.frames)  # the ones this run collected before, if any
+    try:
+        load_replay(learner.demos, directory, d.frames)  # the ones this run collected before, if any
+    except CheckpointError as err:
+        raise CheckpointError(f"cannot load the demonstrations in {directory} ({err.__cause__}); delete that folder "
+                              "to drive them again") from err  # fmt: skip
     if len(learner.demos):
         print(f"demonstrations: {len(learner.demos)} transitions from {directory}")
     else:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -110,6 +111,9 @@ def test_dqfd_pretrains_on_the_oracle_then_mixes_its_transitions_into_every_batc
     assert f"transitions from {tmp_path / 'checkpoints' / 'demonstrations'}" in out  # kept: not collected again
     assert "oracle" not in out and "pre-trained" not in out
     assert "DQfD: 160 oracle steps" in "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
+    shutil.rmtree(tmp_path / "checkpoints" / "demonstrations" / "storage")  # saved, then damaged
+    with pytest.raises(CheckpointError, match="cannot load the demonstrations in .* delete that folder"):
+        train(compose_config("train_dqn", [*TINY, *DEMOS, "train.frames=192", "train.num_workers=1"]), tmp_path)
 
 
 def test_a_dqfd_batch_ends_in_its_share_of_demonstrations(compose_config):
@@ -381,7 +385,7 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
         # with the last sync's), which this 8000-frame budget does not absorb
         "model.hidden=32", "train.frames=4000", "train.num_workers=1", "train.collector=multisync",
         "train.frames_per_batch=32",
-        # 2000 updates on 4000 frames: rendering took half of the 8000-frame version's time, and on `vm` the
+        # 2000 updates on 4000 frames: collecting took half of the 8000-frame version's time, and on `vm` the
         # final greedy policy reached the goal in 4 of 4 runs (seeds 0-3) with these, in 2 of 4 with 8 updates
         # per batch (1000 updates)
         "train.batch_size=32", "train.learning_starts=256", "train.updates_per_batch=16", "train.lr=1e-3",

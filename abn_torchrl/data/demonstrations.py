@@ -25,5 +25,4 @@ def oracle_demonstrations(
     try:
         yield from collector
     finally:
-        collector.shutdown()
-        env.close()
+        collector.shutdown()  # closes env too

@@ -1,3 +1,0 @@
-- checkpoint=/work/runs/v29_memory_stall_dqfd/checkpoints/best.pt
-- trials=50
-- baselines=[]

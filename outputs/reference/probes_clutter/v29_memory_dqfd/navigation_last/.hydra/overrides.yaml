@@ -1,4 +1,0 @@
-- checkpoint=/work/runs/v29_memory_stall_dqfd/checkpoints/dqn.pt
-- trials=50
-- baselines=[]
-- columns=[seen,unseen]
