@@ -47,8 +47,17 @@ ADDED_OPTIONS = {
     "model": {"dueling": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True,
-              "demos": {"frames": 0, "ratio": 0.25, "margin": 0.8, "weight": 1.0, "pretrain_updates": 0}},
+              "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
+                        "pretrain_updates": 0}},
 }  # fmt: skip
+
+
+def _set_defaults(node: DictConfig, defaults: dict) -> None:
+    for key, value in defaults.items():
+        if isinstance(value, dict) and key in node:
+            _set_defaults(node[key], value)
+        else:
+            node.setdefault(key, value)
 
 
 def stored_config(state: dict) -> DictConfig:
@@ -59,8 +68,7 @@ def stored_config(state: dict) -> DictConfig:
         cfg.env.pop("shader", None)
     for group, options in ADDED_OPTIONS.items():
         if group in cfg:
-            for key, value in options.items():
-                cfg[group].setdefault(key, value)
+            _set_defaults(cfg[group], options)
     return cfg
 
 

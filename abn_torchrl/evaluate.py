@@ -110,7 +110,7 @@ def evaluate_policy(
     reliance: Mapping | None = None,
     epsilon: float = 0.0,
 ) -> dict:
-    """``trials`` episodes of ``policy`` (a name of ``BASELINES``: that camera-less row) from episode seeds
+    """``trials`` episodes of ``policy`` (a name of ``BASELINES``: that scripted row) from episode seeds
     ``seed, seed + 1, ...`` in ``env_cfg`` (a real-proxy config for ``column="real"``); writes
     trajectory plots; returns metrics and trials. Given ``reliance`` (``max_distance_m``,
     ``min_pixels``), also measures the policy's camera reliance (:class:`CameraReliance`). With
@@ -189,9 +189,11 @@ def evaluate_baseline(
     name: str, env: Mapping, column: str, trials: int, seed: int, plots_per_layout: int, run_dir: Path,
     homes: Mapping, real_proxy: Mapping | None = None,
 ) -> dict:  # fmt: skip
-    """A row without a checkpoint and without a camera (none is rendered) in ``env`` with the column's
-    homes: ``follower``, the scripted sub-goal follower (the paper's map alone); ``oracle``, which plans
-    on the true map, clutter included (a privileged upper bound for the action set)."""
+    """A scripted row without a checkpoint in ``env`` with the column's homes (no sensor is rendered):
+    ``follower``, the sub-goal follower (the paper's map alone, blind); ``oracle``, which plans on the true
+    map, clutter included (a privileged upper bound for the action set); ``replanner``, which plans on the
+    map plus the clutter items it has seen in the camera's entity ids (a classical navigation stack with a
+    perfect detector)."""
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
     env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
     return {"checkpoint": None, **evaluate_policy(name, name, env_cfg, column, trials, seed, plots_per_layout, run_dir)}

@@ -42,7 +42,8 @@ def describe_training(state: dict) -> list[str]:
                   f"{train['stall_penalty']:g} (`train.stall_limit`)"]  # fmt: skip
     demos = train.get("demos", {})
     if demos.get("frames"):
-        lines += [f"- DQfD: {demos['frames']} oracle steps as demonstrations, {demos['ratio']:g} of every batch, "
+        teacher = demos.get("teacher", "oracle")  # the only teacher before train.demos.teacher
+        lines += [f"- DQfD: {demos['frames']} {teacher} steps as demonstrations, {demos['ratio']:g} of every batch, "
                   f"large margin {demos['margin']:g} x {demos['weight']:g}, {demos['pretrain_updates']} pre-training "
                   "updates (`train.demos`)"]  # fmt: skip
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]

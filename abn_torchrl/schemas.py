@@ -90,9 +90,10 @@ class RayConfig:
 
 @dataclass
 class DemosConfig:
-    """``train.demos``: DQfD's oracle demonstrations (checked by :class:`TrainConfig`)."""
+    """``train.demos``: DQfD's demonstrations by a scripted teacher (checked by :class:`TrainConfig`)."""
 
     frames: int = MISSING
+    teacher: str = MISSING
     ratio: float = MISSING
     margin: float = MISSING
     weight: float = MISSING
@@ -183,8 +184,11 @@ class TrainConfig:
             self._check_demos()
 
     def _check_demos(self) -> None:
+        from abn_torchrl.data.demonstrations import TEACHERS
+
         d = self.demos
         require_positive_int(d.frames, "train.demos.frames")
+        require_choices([d.teacher], TEACHERS, "train.demos.teacher")
         if not 0 < d.ratio < 1:
             raise ValueError(f"train.demos.ratio must be in (0, 1): the share of a batch from the demonstrations, "
                              f"got {d.ratio!r}")  # fmt: skip

@@ -39,7 +39,7 @@ from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.data import ProportionalSampler, load_replay, oracle_demonstrations, replay_dir, save_replay
+from abn_torchrl.data import ProportionalSampler, demonstrations, load_replay, replay_dir, save_replay
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
@@ -177,8 +177,8 @@ class Learner:
     """The DQN's torchrl pieces: Q-value actor, epsilon-greedy exploration, ``DQNLoss`` with its
     target updater, Adam, and the replay buffer fed with n-step transitions per worker stream (images
     stored as uint8 unless ``train.replay_images=float32``). With ``train.demos.frames`` (DQfD) a second
-    buffer holds the oracle's n-step transitions: every replayed batch draws ``train.demos.ratio`` of its
-    transitions from it, and those also get the large-margin loss on the oracle's actions."""
+    buffer holds the teacher's n-step transitions: every replayed batch draws ``train.demos.ratio`` of its
+    transitions from it, and those also get the large-margin loss on the teacher's actions."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
@@ -384,7 +384,7 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
     started = time.perf_counter()
     logged = learner.update(t.updates_per_batch)
     logger.log_scalar("train_loss", logged["loss"], step=state.frames)
-    if "demo_agreement" in logged:  # the greedy action's agreement with the oracle's on the replayed demonstrations
+    if "demo_agreement" in logged:  # the greedy action's agreement with the teacher's on the replayed demonstrations
         logger.log_scalar("demo_agreement", logged["demo_agreement"], step=state.frames)
     state.updates += t.updates_per_batch
     return time.perf_counter() - started
@@ -392,7 +392,7 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
 
 def prepare_demonstrations(cfg: DictConfig, env_fn: partial, learner: Learner, state: TrainState,
                            checkpoints: Path) -> None:  # fmt: skip
-    """DQfD's demonstrations (``train.demos``): the oracle's ``frames`` transitions in the training env from
+    """DQfD's demonstrations (``train.demos``): the teacher's ``frames`` transitions in the training env from
     ``seeds.demos``, collected once and kept in ``checkpoints/demonstrations/``; then, in a fresh run, the
     ``pretrain_updates`` optimiser steps on them alone, checkpointed at 0 frames so a resume skips both. Both
     count in the run's wall time."""
@@ -406,14 +406,15 @@ def prepare_demonstrations(cfg: DictConfig, env_fn: partial, learner: Learner, s
         print(f"demonstrations: {len(learner.demos)} transitions from {directory}")
     else:
         started, successes, episodes = time.perf_counter(), 0, 0
-        batches = oracle_demonstrations(partial(env_fn, seed=cfg.seeds.demos), d.frames, cfg.train.frames_per_batch)
-        for batch in tqdm(batches, desc="oracle demonstrations", total=-(-d.frames // cfg.train.frames_per_batch)):
+        per_batch = cfg.train.frames_per_batch
+        batches = demonstrations(partial(env_fn, seed=cfg.seeds.demos), d.teacher, d.frames, per_batch)
+        for batch in tqdm(batches, desc=f"{d.teacher} demonstrations", total=-(-d.frames // per_batch)):
             learner.store(batch, demonstration=True)
             done = batch["next", "done"].squeeze(-1)
             episodes, successes = episodes + int(done.sum()), successes + int(batch["next", "success"][done].sum())
         save_replay(learner.demos, directory, d.frames)
-        print(f"demonstrations: {len(learner.demos)} transitions of the oracle ({successes}/{episodes} episodes ended "
-              f"at the goal) in {time.perf_counter() - started:.0f} s, kept in {directory}")  # fmt: skip
+        print(f"demonstrations: {len(learner.demos)} transitions of the {d.teacher} ({successes}/{episodes} episodes "
+              f"ended at the goal) in {time.perf_counter() - started:.0f} s, kept in {directory}")  # fmt: skip
     if state.frames or state.updates or not d.pretrain_updates:
         state.wall_time_s += time.perf_counter() - began
         return
@@ -422,7 +423,7 @@ def prepare_demonstrations(cfg: DictConfig, env_fn: partial, learner: Learner, s
         logged = learner.update(min(chunk, d.pretrain_updates - done), demonstrations_only=True)
     state.updates, state.wall_time_s = d.pretrain_updates, state.wall_time_s + time.perf_counter() - began
     print(f"pre-trained {d.pretrain_updates} updates: loss {logged['loss']:.3f}, margin {logged['loss_margin']:.3f}, "
-          f"agreement with the oracle {logged['demo_agreement']:.2f} (last batch)")  # fmt: skip
+          f"agreement with the {d.teacher} {logged['demo_agreement']:.2f} (last batch)")  # fmt: skip
     checkpoint_run(checkpoints, learner, state, cfg)
 
 

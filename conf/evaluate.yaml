@@ -10,8 +10,9 @@ defaults:
   - _self_
 
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
-baselines: [follower, oracle]  # rows without a checkpoint or camera: follower = the scripted sub-goal follower
-                               # (the paper's map alone); oracle = plans on the true map, clutter included (upper bound)
+baselines: [follower, oracle]  # scripted rows without a checkpoint: follower = the sub-goal follower (the paper's map
+                               # alone, blind); oracle = plans on the true map, clutter included (upper bound);
+                               # replanner = plans on the map plus the clutter its camera has seen (a classical stack)
 columns: [seen, unseen, real]  # seen / unseen homes in the sim look; real: the real proxy in the seen homes
 env_overrides: {}            # env keys set over every checkpoint's own env config and the baselines' (e.g.
                              # +env_overrides.max_steps=500); the keys the network reads, and the look, are refused

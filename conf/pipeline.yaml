@@ -24,7 +24,7 @@ evaluate:
   real_trials_in_table: 10   # Table I's Real column: the first 10 real-proxy trials (the paper's 10 real runs)
   seed: ${seeds.navigation}   # held-out navigation trials
   trajectory_plots_per_layout: 2
-  baselines: [follower, oracle]  # camera-less rows in the seen and real columns (see evaluate.yaml)
+  baselines: [follower, oracle]  # scripted rows in the seen and real columns (see evaluate.yaml)
   reliance: {max_distance_m: 1.5, min_pixels: 8}  # camera reliance on the seen trials (see evaluate.yaml)
 real_proxy:
   segnet: null               # train a quick SegNet in the run; checkpoints/segnet.pt uses the committed one

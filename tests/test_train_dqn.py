@@ -90,15 +90,16 @@ def test_the_stall_termination_ends_random_training_episodes_and_their_outcomes_
     assert not (untouched / "logs" / "dqn" / "scalars" / "train_stall_end_rate.csv").exists()
 
 
-DEMOS = ["train.demos.frames=160", "train.demos.ratio=0.25", "train.demos.pretrain_updates=40"]
+DEMOS = ["train.demos.frames=160", "train.demos.teacher=replanner", "train.demos.ratio=0.25",
+         "train.demos.pretrain_updates=40"]  # fmt: skip
 
 
-def test_dqfd_pretrains_on_the_oracle_then_mixes_its_transitions_into_every_batch(compose_config, tmp_path, capsys):
+def test_dqfd_pretrains_on_the_teacher_then_mixes_its_transitions_into_every_batch(compose_config, tmp_path, capsys):
     cfg = compose_config("train_dqn", [*TINY, *DEMOS, "train.frames=128", "train.num_workers=1"])
     check_config(cfg, validate)
     summary = train(cfg, tmp_path)
     out = capsys.readouterr().out
-    assert "demonstrations: " in out and "transitions of the oracle" in out and "pre-trained 40 updates" in out
+    assert "demonstrations: " in out and "transitions of the replanner" in out and "pre-trained 40 updates" in out
     kept = json.loads((tmp_path / "checkpoints" / "demonstrations" / "abn_meta.json").read_text())
     assert kept == {"frames": 160, "transitions": 160}
     assert summary["updates"] == 40 + 2 * 3  # pre-training, then 2 per batch from learning_starts (64, 96, 128 frames)
@@ -109,8 +110,8 @@ def test_dqfd_pretrains_on_the_oracle_then_mixes_its_transitions_into_every_batc
     assert train(resumed, tmp_path)["updates"] == summary["updates"] + 2
     out = capsys.readouterr().out
     assert f"transitions from {tmp_path / 'checkpoints' / 'demonstrations'}" in out  # kept: not collected again
-    assert "oracle" not in out and "pre-trained" not in out
-    assert "DQfD: 160 oracle steps" in "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
+    assert "replanner" not in out and "pre-trained" not in out
+    assert "DQfD: 160 replanner steps" in "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
     shutil.rmtree(tmp_path / "checkpoints" / "demonstrations" / "storage")  # saved, then damaged
     with pytest.raises(CheckpointError, match="cannot load the demonstrations in .* delete that folder"):
         train(compose_config("train_dqn", [*TINY, *DEMOS, "train.frames=192", "train.num_workers=1"]), tmp_path)
@@ -140,6 +141,7 @@ def test_a_dqfd_batch_ends_in_its_share_of_demonstrations(compose_config):
         (["train.demos.pretrain_updates=-5"], r"train\.demos\.pretrain_updates must be >= 0"),
         (["train.prioritized_replay=true"], r"train\.demos with train\.prioritized_replay"),
         (["train.demos.frames=-1"], r"train\.demos\.frames must be a positive integer"),
+        (["train.demos.teacher=expert"], r"train\.demos\.teacher: unknown or empty \['expert'\]"),
     ],
 )
 def test_bad_dqfd_configs_fail_fast_naming_the_key(compose_config, overrides, message):

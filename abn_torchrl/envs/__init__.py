@@ -4,7 +4,14 @@ from abn_torchrl.envs.clutter import ClutterConfig
 from abn_torchrl.envs.core import ACTION_NAMES, HomeNavConfig, HomeNavCore, Rewards
 from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
 from abn_torchrl.envs.factory import make_env
-from abn_torchrl.envs.follower import BASELINES, OracleFollower, SubgoalFollower, baseline_policy, follow_episode
+from abn_torchrl.envs.follower import (
+    BASELINES,
+    OracleFollower,
+    Replanner,
+    SubgoalFollower,
+    baseline_policy,
+    follow_episode,
+)
 from abn_torchrl.envs.gym_env import HomeNavGymEnv
 from abn_torchrl.envs.home_nav import HomeNavEnv
 
@@ -19,6 +26,7 @@ __all__ = [
     "HomeNavEnv",
     "HomeNavGymEnv",
     "OracleFollower",
+    "Replanner",
     "Rewards",
     "SubgoalFollower",
     "baseline_policy",

@@ -51,7 +51,8 @@ class Episode:
 
     ``world`` is where the robot drives and what it sees, clutter included; the path was planned
     on the map without the clutter. ``subgoal_reach`` (M,): per sub-goal, how far from it the
-    nearest point is where the robot fits (0 unless clutter covers it)."""
+    nearest point is where the robot fits (0 unless clutter covers it). ``home`` is ``world`` without
+    the clutter (the sampler's world, whose clearance grid is cached per home)."""
 
     world: World
     start: tuple[float, float, float]
@@ -59,6 +60,7 @@ class Episode:
     path: np.ndarray
     subgoals: np.ndarray
     subgoal_reach: np.ndarray | None = None
+    home: World | None = None
 
 
 @dataclass(frozen=True)
@@ -109,16 +111,16 @@ class EpisodeSampler:
                 failures.append(str(err))
                 continue
             subgoals = split_path(path, self.planner.subgoal_spacing_m)
+            cluttered, reach = world, np.zeros(len(subgoals))
             if self.clutter is not None:
                 items = self.clutter.place(world.layout, world.clearance_map, path, start, goal, rng)
                 if items is None:
                     failures.append("no valid clutter for this path")
                     continue
                 reach = self.clutter.subgoal_reach(world.clearance_map, items, subgoals)
-                world = world.with_clutter(items)
-            else:
-                reach = np.zeros(len(subgoals))
-            return Episode(world, tuple(map(float, start)), tuple(map(float, goal)), path, subgoals, reach)
+                cluttered = world.with_clutter(items)
+            start, goal = tuple(map(float, start)), tuple(map(float, goal))
+            return Episode(cluttered, start, goal, path, subgoals, reach, home=world)
         raise EpisodeError(
             f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "
             f"(robot radius {self.robot_radius} m + margin {self.planning_margin} m); last errors: {failures[-3:]}"

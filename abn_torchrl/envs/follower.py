@@ -1,9 +1,10 @@
-"""Scripted drivers without a camera: the sub-goal follower (blind; the paper's map alone) and the
-oracle (privileged: it plans on the true map, clutter included)."""
+"""Scripted drivers: the sub-goal follower (blind; the paper's map alone), the oracle (privileged: it
+plans on the true map, clutter included) and the replanner (the map plus the clutter its camera has seen)."""
 
 from __future__ import annotations
 
 import math
+from abc import ABC, abstractmethod
 
 import numpy as np
 import torch
@@ -11,11 +12,13 @@ from tensordict import TensorDictBase
 from torchrl.envs import EnvBase
 
 from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT
+from abn_torchrl.envs.counterfactual import clutter_masks
 from abn_torchrl.envs.episodes import Episode
 from abn_torchrl.envs.evaluation import base_env, rollout_episode
 from abn_torchrl.planning import PathNotFound, plan_path
+from abn_torchrl.scene.geometry import ClearanceMap
 
-BASELINES = ("follower", "oracle")  # the camera-less rows of Table I
+BASELINES = ("follower", "oracle", "replanner")  # the scripted rows of Table I
 ORACLE_MARGINS_M = (0.15, 0.1, 0.06)  # clearance beyond the robot radius, widest first
 
 
@@ -39,26 +42,31 @@ class SubgoalFollower:
         return tensordict
 
 
-def true_map_path(episode: Episode, robot_radius: float, seed: int = 0) -> np.ndarray | None:
-    """An RRT* path from the episode's start to its goal on the true map (clutter included), with
-    the widest clearance of ``ORACLE_MARGINS_M`` that has one; None if none has."""
-    world = episode.world
-    cmap = world.clearance_map
-    for margin in ORACLE_MARGINS_M:
+def clear_path(
+    clearance: ClearanceMap, bounds, start, goal, robot_radius: float, margins=ORACLE_MARGINS_M, seed: int = 0
+) -> np.ndarray | None:
+    """An RRT* path from ``start`` to ``goal`` on the grid ``clearance`` with the widest clearance beyond
+    ``robot_radius`` of ``margins`` that has one; None if none has."""
+    for margin in margins:
         inflation = robot_radius + margin
         try:
-            return plan_path(lambda x, y, r=inflation: cmap.clearance_at(x, y) >= r, world.layout.bounds,
-                             episode.start[:2], episode.goal, seed=seed)  # fmt: skip
+            return plan_path(lambda x, y, r=inflation: clearance.clearance_at(x, y) >= r, bounds, start, goal, seed)
         except (PathNotFound, ValueError):
             continue
     return None
 
 
-class OracleFollower:
-    """A privileged upper bound: at each episode's first step it plans on the true map (what a robot
-    that knew the clutter would drive, :func:`true_map_path`), then follows that path's points
-    (turn toward the first one farther than ``reach_m``, then forward). Without a path it falls
-    back to the sub-goal follower. Reads ``"pose"``; one env, unbatched."""
+def true_map_path(episode: Episode, robot_radius: float, seed: int = 0) -> np.ndarray | None:
+    """The oracle's path: from the episode's start to its goal on the true map (clutter included)."""
+    world = episode.world
+    start, goal = episode.start[:2], episode.goal
+    return clear_path(world.clearance_map, world.layout.bounds, start, goal, robot_radius, seed=seed)
+
+
+class _WaypointDriver(ABC):
+    """Drives a planned path's points (turn toward the first one farther than ``reach_m``, then forward);
+    without a path, the sub-goal follower. Subclasses plan in :meth:`_plan`, called at each step with
+    whether the episode is new; it returns new waypoints, or None to keep the current ones. One env, unbatched."""
 
     def __init__(self, env: EnvBase, tolerance_deg: float, reach_m: float = 0.2) -> None:
         self.nav = base_env(env)
@@ -69,11 +77,17 @@ class OracleFollower:
         self._waypoints: np.ndarray | None = None
         self._target = 1
 
+    @abstractmethod
+    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None: ...
+
     def __call__(self, tensordict: TensorDictBase) -> TensorDictBase:
         episode = self.nav.episode
-        if episode is not self._episode:
-            self._episode, self._target = episode, 1
-            self._waypoints = true_map_path(episode, self.nav.config.robot_radius)
+        new_episode = episode is not self._episode
+        if new_episode:
+            self._episode, self._waypoints = episode, None
+        waypoints = self._plan(episode, new_episode)
+        if waypoints is not None:
+            self._waypoints, self._target = waypoints, 1
         if self._waypoints is None:
             return self._fallback(tensordict)
         x, y, yaw = tensordict.get("pose").tolist()
@@ -85,13 +99,54 @@ class OracleFollower:
         return tensordict
 
 
+class OracleFollower(_WaypointDriver):
+    """A privileged upper bound: at each episode's first step it plans on the true map (what a robot
+    that knew the clutter would drive, :func:`true_map_path`), then follows that path. Reads ``"pose"``."""
+
+    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
+        return true_map_path(episode, self.nav.config.robot_radius) if new_episode else None
+
+
+class Replanner(_WaypointDriver):
+    """A classical navigation stack with a perfect detector: it plans on the map plus the clutter items
+    its camera has seen this episode, and plans again from where it stands whenever it sees another.
+    An item counts as seen once ``min_pixels`` of its pixels nearer than ``sight_m`` are in a view (the
+    segmentation's entity ids, :func:`~abn_torchrl.envs.counterfactual.clutter_masks`). It knows no
+    more than a camera agent could have seen, so it is the teacher an agent with a memory can imitate.
+    Re-planning first tries the oracle's margins, then the robot's bare radius (it may stand close to
+    what it has just seen). Reads ``"pose"``; renders the entity ids once per step."""
+
+    def __init__(self, env: EnvBase, tolerance_deg: float, sight_m: float = 3.0, min_pixels: int = 8) -> None:
+        super().__init__(env, tolerance_deg)
+        self.sight_m, self.min_pixels = sight_m, min_pixels
+        self.seen: set[int] = set()
+
+    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
+        core = self.nav.core
+        if new_episode:
+            self.seen = set()
+        masks = clutter_masks(core, self.sight_m)
+        sighted = {i for i, mask in enumerate(masks) if int(mask.sum()) >= self.min_pixels} - self.seen
+        if not (sighted or new_episode):
+            return None
+        self.seen |= sighted
+        home = episode.home or episode.world
+        items = [episode.world.layout.clutter[i] for i in sorted(self.seen)]
+        values = self.nav.core.sampler.clutter.true_clearance(home.clearance_map, items) if items else None
+        grid = home.clearance_map.with_values(values) if items else home.clearance_map
+        radius = self.nav.config.robot_radius
+        return clear_path(grid, home.layout.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
+
+
 def baseline_policy(name: str, env: EnvBase):
-    """The camera-less row ``name`` (``BASELINES``) for ``env``, turning within half a turn step."""
+    """The scripted row ``name`` (``BASELINES``) for ``env``, turning within half a turn step."""
     tolerance = base_env(env).config.turn_deg / 2
     if name == "follower":
         return SubgoalFollower(tolerance)
     if name == "oracle":
         return OracleFollower(env, tolerance)
+    if name == "replanner":
+        return Replanner(env, tolerance)
     raise ValueError(f"unknown baseline {name!r}; choose one of {list(BASELINES)}")
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import math
 from dataclasses import dataclass
 
@@ -82,6 +83,14 @@ class ClearanceMap:
             [footprints.clearance(chunk) for chunk in np.array_split(points, max(1, len(points) // 8192))]
         )
         self.values = values.reshape(len(self.ys), len(self.xs))
+
+    def with_values(self, values: np.ndarray) -> ClearanceMap:
+        """The same grid holding ``values`` (e.g. this one's with obstacles added)."""
+        if values.shape != self.values.shape:
+            raise ValueError(f"values must have the grid's shape {self.values.shape}, got {values.shape}")
+        grid = copy.copy(self)
+        grid.values = values
+        return grid
 
     def clearance_at(self, x: float, y: float) -> float:
         """Clearance of the grid cell containing (x, y); 0 outside the bounds."""

@@ -46,10 +46,12 @@ save_replay: true            # dump the replay buffer beside every dqn.pt (check
                              # what the run had stored: 1.25 GB and ~2.5 s per dump for the clutter recipe's 50 000 (benchmarks/replay_checkpoint.py)
 stall_limit: 0               # K > 0: a training episode ends once the robot has stayed K steps within 0.5 m, with
 stall_penalty: -15.0         # this added to the reward (a stall then costs what a crash does); evaluation is unchanged
-demos:                       # DQfD (Hester et al. 2018): the oracle, which plans on the true map, as demonstrations
-  frames: 0                  # > 0: this many oracle steps in the training env (seeds.demos), collected before training
+demos:                       # DQfD (Hester et al. 2018): a scripted teacher's driving as demonstrations
+  frames: 0                  # > 0: this many teacher steps in the training env (seeds.demos), collected before training
+  teacher: oracle            # oracle: plans on the true map from the first step (v29's); replanner: plans on the map
+                             # plus the clutter its camera has seen, again at each new sighting (what the agent could know)
   ratio: 0.25                # share of every replayed batch drawn from them (Ape-X DQfD's 0.25)
-  margin: 0.8                # large-margin loss: the oracle's action must beat every other by this (DQfD's 0.8)
+  margin: 0.8                # large-margin loss: the teacher's action must beat every other by this (DQfD's 0.8)
   weight: 1.0                # of the large-margin loss, added to the TD loss on the demonstrations (DQfD's 1.0)
   pretrain_updates: 0        # optimiser steps on the demonstrations alone before the first collection
 logger: csv                  # csv | tensorboard

@@ -1,25 +1,28 @@
-"""The oracle's demonstrations: collector batches of real SAPIEN episodes that reach the goal, the same for a seed."""
+"""The teachers' demonstrations: collector batches of real SAPIEN episodes that reach the goal, the same for a seed."""
 
 from __future__ import annotations
 
 from functools import partial
 
+import pytest
 import torch
 from omegaconf import OmegaConf
 
-from abn_torchrl.data import oracle_demonstrations
+from abn_torchrl.data import TEACHERS, demonstrations
 from abn_torchrl.train_dqn import make_training_env
 
 TINY_ENV = ["env.layout=[living_room]", "env.image_size=16", "env.max_steps=80", "env.planner_min_iterations=200"]
 
 
-def demonstrations(compose_config, seed: int) -> list:
+def drive(compose_config, teacher: str, seed: int) -> list:
     env_cfg = OmegaConf.to_container(compose_config("train_dqn", TINY_ENV).env, resolve=True)
-    return list(oracle_demonstrations(partial(make_training_env, env_cfg, seed=seed), frames=128, frames_per_batch=64))
+    env_fn = partial(make_training_env, env_cfg, seed=seed)
+    return list(demonstrations(env_fn, teacher, frames=128, frames_per_batch=64))
 
 
-def test_the_oracle_drives_the_clutter_episodes_to_their_goals_as_collector_batches(compose_config):
-    batches = demonstrations(compose_config, seed=6000000)
+@pytest.mark.parametrize("teacher", TEACHERS)
+def test_a_teacher_drives_the_clutter_episodes_to_their_goals_as_collector_batches(compose_config, teacher):
+    batches = drive(compose_config, teacher, seed=6000000)
     assert [b.batch_size for b in batches] == [torch.Size([64])] * 2
     steps = torch.cat(batches)
     done = steps["next", "done"].squeeze(-1)
@@ -28,6 +31,11 @@ def test_the_oracle_drives_the_clutter_episodes_to_their_goals_as_collector_batc
     traj = steps["collector", "traj_ids"]
     assert (traj.diff() == done[:-1].long()).all()  # a new trajectory id exactly after each episode's end
     assert steps["image"].flatten(1).std(dim=1).min() > 0  # the camera's views, not a placeholder image
-    again = torch.cat(demonstrations(compose_config, seed=6000000))
-    other = torch.cat(demonstrations(compose_config, seed=6000001))
+    again = torch.cat(drive(compose_config, teacher, seed=6000000))
+    other = torch.cat(drive(compose_config, teacher, seed=6000001))
     assert torch.equal(again["action"], steps["action"]) and not torch.equal(other["pose"], steps["pose"])
+
+
+def test_an_unknown_teacher_is_refused_before_an_env_is_built():
+    with pytest.raises(ValueError, match=r"unknown teacher 'expert'; choose one of \['replanner', 'oracle'\]"):
+        next(demonstrations(lambda: pytest.fail("built an env"), "expert", frames=64, frames_per_batch=64))

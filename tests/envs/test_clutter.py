@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from abn_torchrl.envs import HomeNavEnv, OracleFollower, follow_episode
+from abn_torchrl.envs import HomeNavEnv, OracleFollower, Replanner, follow_episode
 from abn_torchrl.envs.clutter import ClutterConfig, densify
 from abn_torchrl.envs.evaluation import rollout_episode
 from abn_torchrl.envs.follower import true_map_path
@@ -108,6 +108,22 @@ def test_the_oracle_plans_round_the_clutter_and_the_follower_does_not(cluttered)
         assert (episode.world.clearance(dense) >= cluttered.config.robot_radius).all()
         clutter = items_footprints(episode.world.layout.clutter, cluttered.config.robot_height)
         assert (clutter.clearance(densify(episode.path)) < cluttered.config.robot_radius).any()  # the map path hits it
+
+
+def test_the_replanner_drives_round_the_clutter_it_sees_and_into_the_clutter_it_cannot_see():
+    env = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, camera_fov_deg=120, **SMALL)
+    replanner = Replanner(env, env.config.turn_deg / 2)
+
+    def blindfolded(tensordict):  # the same driver, its views rendered without the clutter
+        with env.core.renderer.clutter_hidden():
+            return replanner(tensordict)
+
+    for seed in range(4):
+        rollout = rollout_episode(env, replanner, seed)
+        assert rollout["next", "success"][-1].item() and not rollout["next", "collision"].any(), f"seed {seed}"
+        assert replanner.seen, f"seed {seed}: reached the goal without seeing the blocking item"
+        rollout = rollout_episode(env, blindfolded, seed)
+        assert not replanner.seen and env.core.collided_with_clutter, f"seed {seed}"
 
 
 def test_bad_clutter_options_name_the_key():
