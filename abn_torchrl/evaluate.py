@@ -37,7 +37,7 @@ from abn_torchrl.config import (
     require_number,
     require_positive_int,
 )
-from abn_torchrl.envs import BASELINES, baseline_policy, make_env
+from abn_torchrl.envs import BASELINE_INPUTS, BASELINES, baseline_policy, make_env
 from abn_torchrl.envs.counterfactual import CameraReliance
 from abn_torchrl.envs.evaluation import base_env, run_trial, success_interval, summarize
 from abn_torchrl.envs.factory import split_env_config
@@ -46,7 +46,8 @@ from abn_torchrl.record import save_reliance_figure
 from abn_torchrl.scene import save_topdown
 from abn_torchrl.scene.layout import resolve_scene_path
 
-INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation", "blind": "Blind (no camera)"}
+INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation", "blind": "Blind (no camera)",
+               "entity_ids": "Entity ids (perfect detector)"}  # fmt: skip
 # what the network was trained to read: an evaluation may not change these
 NETWORK_INPUT_KEYS = ("input", "image_size", "semantic_encoding", "max_depth", "subgoal_max_distance")
 RUN_CHECKPOINTS = ("dqn", "best")  # the file names train_dqn writes in a run folder
@@ -196,7 +197,8 @@ def evaluate_baseline(
     perfect detector)."""
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
     env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
-    return {"checkpoint": None, **evaluate_policy(name, name, env_cfg, column, trials, seed, plots_per_layout, run_dir)}
+    result = evaluate_policy(name, name, env_cfg, column, trials, seed, plots_per_layout, run_dir)
+    return {"checkpoint": None, **result, "input": BASELINE_INPUTS[name]}
 
 
 def _cells(result: dict | None, first: int | None) -> dict | None:

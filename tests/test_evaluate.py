@@ -22,6 +22,7 @@ from abn_torchrl.evaluate import (
     evaluate_checkpoint,
     evaluate_policy,
     validate,
+    write_navigation,
 )
 from abn_torchrl.evaluate import main as evaluate_main
 from abn_torchrl.train_segnet import SegNetJob
@@ -103,6 +104,15 @@ def test_camera_reliance_is_zero_for_a_policy_that_never_looks(tmp_path):
                              reliance={"max_distance_m": 1.5, "min_pixels": 8})  # fmt: skip
     reliance = probed["camera_reliance"]
     assert reliance["states"] > 0 and reliance["changed"] == 0  # its action never depends on the picture
+
+
+def test_the_replanner_row_reaches_the_goals_the_follower_hits_and_is_labelled_as_reading_the_camera(tmp_path):
+    env = OmegaConf.merge(configured("checkpoint=x").env, {"layout": ["living_room"], "image_size": 16})
+    replanner = evaluate_baseline("replanner", env, "seen", 2, 2000000, 0, tmp_path, HOMES)
+    assert replanner["successes"] == 2 and replanner["collisions"] == 0  # the follower: 0 of these 2 (above)
+    assert replanner["input"] == "entity_ids" and replanner["checkpoint"] is None
+    table = write_navigation([replanner], tmp_path, 2, 2000000, real_trials=1)
+    assert "| Entity ids (perfect detector) | replanner | 2/2 |" in table
 
 
 def configured(*overrides: str):

@@ -5,6 +5,7 @@ from abn_torchrl.envs.core import ACTION_NAMES, HomeNavConfig, HomeNavCore, Rewa
 from abn_torchrl.envs.episodes import Episode, EpisodeSampler, World
 from abn_torchrl.envs.factory import make_env
 from abn_torchrl.envs.follower import (
+    BASELINE_INPUTS,
     BASELINES,
     OracleFollower,
     Replanner,
@@ -17,6 +18,7 @@ from abn_torchrl.envs.home_nav import HomeNavEnv
 
 __all__ = [
     "ACTION_NAMES",
+    "BASELINE_INPUTS",
     "BASELINES",
     "ClutterConfig",
     "Episode",

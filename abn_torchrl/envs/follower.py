@@ -18,7 +18,9 @@ from abn_torchrl.envs.evaluation import base_env, rollout_episode
 from abn_torchrl.planning import PathNotFound, plan_path
 from abn_torchrl.scene.geometry import ClearanceMap
 
-BASELINES = ("follower", "oracle", "replanner")  # the scripted rows of Table I
+# The scripted rows of Table I and what each reads besides the map: nothing, or the camera's entity ids
+BASELINE_INPUTS = {"follower": "blind", "oracle": "blind", "replanner": "entity_ids"}
+BASELINES = tuple(BASELINE_INPUTS)
 ORACLE_MARGINS_M = (0.15, 0.1, 0.06)  # clearance beyond the robot radius, widest first
 
 
