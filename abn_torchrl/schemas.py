@@ -189,10 +189,13 @@ class TrainConfig:
         d = self.demos
         require_positive_int(d.frames, "train.demos.frames")
         require_choices([d.teacher], TEACHERS, "train.demos.teacher")
-        if not 0 < d.ratio < 1:
-            raise ValueError(f"train.demos.ratio must be in (0, 1): the share of a batch from the demonstrations, "
+        if not 0 <= d.ratio < 1:
+            raise ValueError(f"train.demos.ratio must be in [0, 1): the share of a batch from the demonstrations, "
                              f"got {d.ratio!r}")  # fmt: skip
-        if not 1 <= round(self.batch_size * d.ratio) < self.batch_size:
+        if d.ratio == 0 and not d.pretrain_updates > 0:
+            raise ValueError("train.demos.ratio=0 uses the demonstrations for pre-training only; set "
+                             "train.demos.pretrain_updates > 0")  # fmt: skip
+        if d.ratio and not 1 <= round(self.batch_size * d.ratio) < self.batch_size:
             raise ValueError(f"train.demos.ratio ({d.ratio}) x train.batch_size ({self.batch_size}) must round to at "
                              "least one and fewer than all transitions of a batch")  # fmt: skip
         _above_zero(d, "train.demos", "margin")

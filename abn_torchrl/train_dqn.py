@@ -178,7 +178,8 @@ class Learner:
     target updater, Adam, and the replay buffer fed with n-step transitions per worker stream (images
     stored as uint8 unless ``train.replay_images=float32``). With ``train.demos.frames`` (DQfD) a second
     buffer holds the teacher's n-step transitions: every replayed batch draws ``train.demos.ratio`` of its
-    transitions from it, and those also get the large-margin loss on the teacher's actions."""
+    transitions from it (0: none; they serve the pre-training only), and those also get the large-margin loss
+    on the teacher's actions."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
@@ -221,10 +222,10 @@ class Learner:
 
     def sample(self, demonstrations_only: bool = False) -> tuple[TensorDictBase, int]:
         """A replayed batch and how many of its last transitions are demonstrations."""
-        if self.demos is None:
-            return self.buffer.sample(), 0
         if demonstrations_only:
             return self.demos.sample(self.batch_size), self.batch_size
+        if not self.demo_share:
+            return self.buffer.sample(), 0
         return torch.cat([self.buffer.sample(), self.demos.sample(self.demo_share)]), self.demo_share
 
     def update(self, steps: int, demonstrations_only: bool = False) -> dict[str, float]:

@@ -129,12 +129,21 @@ def test_a_dqfd_batch_ends_in_its_share_of_demonstrations(compose_config):
     batch, n_demo = learner.sample(demonstrations_only=True)
     assert n_demo == 16 and batch["action"].tolist() == [2] * 16
     assert set(learner.update(1)) == {"loss", "loss_margin", "demo_agreement"}
+    cfg = compose_config("train_dqn", [*TINY, *DEMOS, "train.n_steps=1", "train.demos.ratio=0"])
+    pretrain_only = Learner(cfg)
+    pretrain_only.store(rollout.clone().set("action", torch.zeros(32, dtype=torch.long)).unsqueeze(0))
+    pretrain_only.store(rollout.clone().set("action", torch.full((32,), 2)).unsqueeze(0), demonstration=True)
+    batch, n_demo = pretrain_only.sample()
+    assert n_demo == 0 and batch["action"].tolist() == [0] * 16  # ratio 0: the agent's transitions only
+    assert pretrain_only.sample(demonstrations_only=True)[0]["action"].tolist() == [2] * 16
+    assert set(pretrain_only.update(1)) == {"loss"}
 
 
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
-        (["train.demos.ratio=1.0"], r"train\.demos\.ratio must be in \(0, 1\)"),
+        (["train.demos.ratio=1.0"], r"train\.demos\.ratio must be in \[0, 1\)"),
+        (["train.demos.ratio=0"], r"train\.demos\.ratio=0 uses the demonstrations for pre-training only"),
         (["train.demos.ratio=0.005"], r"train\.demos\.ratio \(0\.005\) x train\.batch_size"),
         (["train.demos.margin=0"], r"train\.demos\.margin must be positive"),
         (["train.demos.weight=-1"], r"train\.demos\.weight must be >= 0"),

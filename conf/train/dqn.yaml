@@ -50,7 +50,7 @@ demos:                       # DQfD (Hester et al. 2018): a scripted teacher's d
   frames: 0                  # > 0: this many teacher steps in the training env (seeds.demos), collected before training
   teacher: oracle            # oracle: plans on the true map from the first step (v29's); replanner: plans on the map
                              # plus the clutter its camera has seen, again at each new sighting (what the agent could know)
-  ratio: 0.25                # share of every replayed batch drawn from them (Ape-X DQfD's 0.25)
+  ratio: 0.25                # share of every replayed batch drawn from them (Ape-X DQfD's 0.25); 0: pre-training only
   margin: 0.8                # large-margin loss: the teacher's action must beat every other by this (DQfD's 0.8)
   weight: 1.0                # of the large-margin loss, added to the TD loss on the demonstrations (DQfD's 1.0)
   pretrain_updates: 0        # optimiser steps on the demonstrations alone before the first collection

@@ -1,4 +1,5 @@
-"""torchrl's RayCollector on a local Ray cluster started here: the same batches as MultiSyncCollector's,
+"""torchrl's RayCollector on a local Ray cluster started here: batches shaped as MultiSyncCollector's (one worker's
+batch per worker, stacked; checked in this process, with no worker processes to spawn),
 weights and epsilon reaching the remote workers, actors that cannot get their CPUs failing within the start-up
 timeout, and a training through ``train.collector=ray`` that a killed actor ends with a checkpoint and a clear error."""
 
@@ -12,6 +13,7 @@ from functools import partial
 import pytest
 import torch
 from tensordict.nn import TensorDictSequential
+from torchrl.collectors import Collector
 from torchrl.modules import EGreedyModule
 
 import abn_torchrl.train_dqn
@@ -54,9 +56,9 @@ def test_ray_batches_have_the_multisync_structure_and_follow_the_weights(compose
     env_fn = partial(make_training_env, dict(cfg.env), 1)
     seeds = [{"seed": 0}, {"seed": 1}]
 
-    multisync = make_collector("multisync", env_fn, policy, seeds, frames_per_batch=32, total_frames=32)
-    expected = next(iter(multisync))
-    multisync.shutdown()
+    one_worker = Collector(env_fn(), policy, frames_per_batch=16, total_frames=16)  # a MultiSync worker's batch,
+    expected = torch.stack([next(iter(one_worker))] * 2)  # in this process: stacked as MultiSync stacks its 2
+    one_worker.shutdown()
 
     ray_collector = make_collector("ray", env_fn, policy, seeds, frames_per_batch=32, total_frames=64,
                                    ray_cfg=LOCAL_RAY)  # fmt: skip
