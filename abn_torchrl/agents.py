@@ -48,7 +48,8 @@ ADDED_OPTIONS = {
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True,
               "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
-                        "pretrain_updates": 0}},
+                        "pretrain_updates": 0},
+              "teacher_labels": {"weight": 0.0, "margin": 0.8}},
 }  # fmt: skip
 
 

@@ -46,6 +46,10 @@ def describe_training(state: dict) -> list[str]:
         lines += [f"- DQfD: {demos['frames']} {teacher} steps as demonstrations, {demos['ratio']:g} of every batch, "
                   f"large margin {demos['margin']:g} x {demos['weight']:g}, {demos['pretrain_updates']} pre-training "
                   "updates (`train.demos`)"]  # fmt: skip
+    labels = train.get("teacher_labels", {})
+    if labels.get("weight"):
+        lines += [f"- the geodesic teacher's action on every replayed state, large margin {labels['margin']:g} x "
+                  f"{labels['weight']:g} (`train.teacher_labels`)"]  # fmt: skip
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 

@@ -101,6 +101,14 @@ class DemosConfig:
 
 
 @dataclass
+class TeacherLabelsConfig:
+    """``train.teacher_labels``: the geodesic teacher's action as a label of every replayed state (DAgger)."""
+
+    weight: float = MISSING
+    margin: float = MISSING
+
+
+@dataclass
 class TrainConfig:
     """``conf/train``: the DQN's training (``python -m abn_torchrl.train_dqn``; see ``conf/train/dqn.yaml``)."""
 
@@ -141,6 +149,7 @@ class TrainConfig:
     stall_penalty: float = MISSING
     save_replay: bool = MISSING
     demos: DemosConfig = MISSING
+    teacher_labels: TeacherLabelsConfig = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.collectors import COLLECTORS
@@ -182,6 +191,10 @@ class TrainConfig:
             self._check_ray()
         if self.demos.frames:
             self._check_demos()
+        if require_number(self.teacher_labels.weight, "train.teacher_labels.weight") < 0:
+            raise ValueError(f"train.teacher_labels.weight must be >= 0 (0: off), got {self.teacher_labels.weight!r}")
+        if self.teacher_labels.weight:
+            _above_zero(self.teacher_labels, "train.teacher_labels", "margin")
 
     def _check_demos(self) -> None:
         from abn_torchrl.data.demonstrations import TEACHERS

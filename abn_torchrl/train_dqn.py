@@ -40,12 +40,12 @@ from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state,
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.data import ProportionalSampler, demonstrations, load_replay, replay_dir, save_replay
-from abn_torchrl.envs import make_env
+from abn_torchrl.envs import GeodesicTeacher, make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
 from abn_torchrl.objectives import LargeMarginLoss
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
-from abn_torchrl.transforms import StallTermination, WorkerMultiStep, ended_by_stall, split_streams
+from abn_torchrl.transforms import StallTermination, TeacherLabel, WorkerMultiStep, ended_by_stall, split_streams
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
@@ -54,7 +54,8 @@ IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
 CURVES = ["train_episode_return", "train_success_rate", "train_collision_rate", "train_stall_end_rate", "train_loss",
-          "demo_agreement", "epsilon", "eval_success_rate", "eval_spl"]  # fmt: skip
+          "demo_agreement", "teacher_agreement", "epsilon", "eval_success_rate", "eval_spl"]  # fmt: skip
+TEACHER_KEY = "teacher_action"  # the geodesic teacher's action, with train.teacher_labels
 # a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
 # RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
 TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
@@ -85,14 +86,16 @@ def validate(cfg: DictConfig) -> None:
 
 
 def make_training_env(env_cfg: dict, torch_threads: int = 1, stall_limit: int = 0, stall_penalty: float = 0.0,
-                       seed: int | None = None):  # fmt: skip
-    """The collector's env: ``make_env``, the stall termination (``train.stall_limit`` > 0) and an episode-return
-    counter. Runs in each worker, so it also sets that process's torch threads (the policy forward there must
-    not oversubscribe)."""
+                       teacher_labels: bool = False, seed: int | None = None):  # fmt: skip
+    """The collector's env: ``make_env``, the stall termination (``train.stall_limit`` > 0), the geodesic teacher's
+    labels (``train.teacher_labels``) and an episode-return counter. Runs in each worker, so it also sets that
+    process's torch threads (the policy forward there must not oversubscribe)."""
     torch.set_num_threads(torch_threads)
     env = make_env(env_cfg, seed=seed)
     if stall_limit:
         env.append_transform(StallTermination(stall_limit, stall_penalty))
+    if teacher_labels:
+        env.append_transform(TeacherLabel(GeodesicTeacher, out_key=TEACHER_KEY))
     env.append_transform(RewardSum())
     return env
 
@@ -208,12 +211,18 @@ class Learner:
             self.demos = TensorDictReplayBuffer(storage=LazyTensorStorage(t.demos.frames))
             self.demo_multistep = WorkerMultiStep(t.n_steps, t.gamma)
             self.margin, self.margin_weight = LargeMarginLoss(self.actor, t.demos.margin), t.demos.weight
+        self.stored_keys, self.teacher = STORED_KEYS, None
+        if t.teacher_labels.weight:
+            self.stored_keys = [*STORED_KEYS, TEACHER_KEY]
+            self.teacher = LargeMarginLoss(self.actor, t.teacher_labels.margin)
+            self.teacher.set_keys(action=TEACHER_KEY)
+            self.teacher_weight = t.teacher_labels.weight
 
     def store(self, batch: TensorDictBase, demonstration: bool = False) -> None:
         """Add a collector batch to the replay buffer (``demonstration``: to the demonstrations' buffer) as
         (n-step) transitions."""
         buffer, multistep = (self.demos, self.demo_multistep) if demonstration else (self.buffer, self.multistep)
-        kept = batch.select(*STORED_KEYS, *[("next", key) for key in STORED_NEXT_KEYS], TRAJ_KEY)
+        kept = batch.select(*self.stored_keys, *[("next", key) for key in STORED_NEXT_KEYS], TRAJ_KEY)
         for stream in split_streams(kept):
             ready = multistep(stream)
             if ready is not None:
@@ -240,6 +249,11 @@ class Learner:
                 margin = self.margin(batch[-n_demo:])
                 loss = loss + self.margin_weight * margin["loss_margin"]
                 logged |= {key: margin[key].item() for key in ("loss_margin", "demo_agreement")}
+            if self.teacher is not None:  # the teacher's action on every replayed state, the agent's own included
+                labelled = self.teacher(batch)
+                loss = loss + self.teacher_weight * labelled["loss_margin"]
+                logged |= {"loss_teacher": labelled["loss_margin"].item(),
+                           "teacher_agreement": labelled["demo_agreement"].item()}  # fmt: skip
             self.optimizer.zero_grad()
             loss.backward()
             torch.nn.utils.clip_grad_norm_(self.loss.parameters(), self.grad_clip)
@@ -385,8 +399,9 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
     started = time.perf_counter()
     logged = learner.update(t.updates_per_batch)
     logger.log_scalar("train_loss", logged["loss"], step=state.frames)
-    if "demo_agreement" in logged:  # the greedy action's agreement with the teacher's on the replayed demonstrations
-        logger.log_scalar("demo_agreement", logged["demo_agreement"], step=state.frames)
+    for key in ("demo_agreement", "teacher_agreement"):  # the greedy action's agreement with the demonstrations'
+        if key in logged:  # actions and with the teacher's labels on the replayed states
+            logger.log_scalar(key, logged[key], step=state.frames)
     state.updates += t.updates_per_batch
     return time.perf_counter() - started
 
@@ -451,7 +466,8 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
     evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints)
     collector = None
-    env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty)
+    env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty,
+                     bool(t.teacher_labels.weight))  # fmt: skip
     if learner.demos is not None:
         prepare_demonstrations(cfg, env_fn, learner, state, checkpoints)
     if t.frames > state.frames:

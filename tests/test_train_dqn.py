@@ -19,7 +19,7 @@ from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.export import describe_training
-from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, train, unpack_images, validate
+from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, make_training_env, train, unpack_images, validate
 
 TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
@@ -139,9 +139,36 @@ def test_a_dqfd_batch_ends_in_its_share_of_demonstrations(compose_config):
     assert set(pretrain_only.update(1)) == {"loss"}
 
 
+def test_teacher_labels_reach_the_replay_and_the_loss_and_their_agreement_is_logged(compose_config, tmp_path):
+    labels = ["train.teacher_labels.weight=1.0", "train.teacher_labels.margin=0.5"]
+    cfg = compose_config("train_dqn", [*TINY, *labels, "train.frames=96", "train.num_workers=1"])
+    check_config(cfg, validate)
+    summary = train(cfg, tmp_path)
+    assert summary["updates"] == 2 * 2  # at 64 and 96 frames
+    agreement = np.loadtxt(tmp_path / "logs" / "dqn" / "scalars" / "teacher_agreement.csv", delimiter=",", ndmin=2)
+    assert agreement[:, 0].tolist() == [64, 96] and ((agreement[:, 1] >= 0) & (agreement[:, 1] <= 1)).all()
+    card = "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
+    assert "the geodesic teacher's action on every replayed state, large margin 0.5 x 1" in card
+
+    learner = Learner(cfg)
+    env = make_training_env(dict(cfg.env), teacher_labels=True, seed=0)
+    rollout = env.rollout(32, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
+    learner.store(rollout.unsqueeze(0))
+    batch, _ = learner.sample()
+    assert batch["teacher_action"].dtype == torch.int64 and set(batch["teacher_action"].tolist()) <= {0, 1, 2}
+    logged = learner.update(1)
+    assert set(logged) == {"loss", "loss_teacher", "teacher_agreement"} and logged["loss_teacher"] >= 0
+
+
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
+        (["train.teacher_labels.weight=-1"], r"train\.teacher_labels\.weight must be >= 0 \(0: off\)"),
+        (
+            ["train.teacher_labels.weight=1", "train.teacher_labels.margin=0"],
+            r"train\.teacher_labels\.margin must be positive",
+        ),
         (["train.demos.ratio=1.0"], r"train\.demos\.ratio must be in \[0, 1\)"),
         (["train.demos.ratio=0"], r"train\.demos\.ratio=0 uses the demonstrations for pre-training only"),
         (["train.demos.ratio=0.005"], r"train\.demos\.ratio \(0\.005\) x train\.batch_size"),
@@ -153,7 +180,7 @@ def test_a_dqfd_batch_ends_in_its_share_of_demonstrations(compose_config):
         (["train.demos.teacher=expert"], r"train\.demos\.teacher: unknown or empty \['expert'\]"),
     ],
 )
-def test_bad_dqfd_configs_fail_fast_naming_the_key(compose_config, overrides, message):
+def test_bad_dqfd_and_teacher_label_configs_fail_fast_naming_the_key(compose_config, overrides, message):
     with pytest.raises(ConfigError, match=message):
         check_config(compose_config("train_dqn", ["train.demos.frames=1000", *overrides]), validate)
 

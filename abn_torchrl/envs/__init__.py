@@ -7,6 +7,7 @@ from abn_torchrl.envs.factory import make_env
 from abn_torchrl.envs.follower import (
     BASELINE_INPUTS,
     BASELINES,
+    GeodesicTeacher,
     OracleFollower,
     Replanner,
     SubgoalFollower,
@@ -23,6 +24,7 @@ __all__ = [
     "ClutterConfig",
     "Episode",
     "EpisodeSampler",
+    "GeodesicTeacher",
     "HomeNavConfig",
     "HomeNavCore",
     "HomeNavEnv",

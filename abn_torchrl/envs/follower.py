@@ -1,5 +1,6 @@
 """Scripted drivers: the sub-goal follower (blind; the paper's map alone), the oracle (privileged: it
-plans on the true map, clutter included) and the replanner (the map plus the clutter its camera has seen)."""
+plans on the true map, clutter included), and two that know the map plus the clutter their camera has
+seen: the replanner (RRT* again at each sighting) and the geodesic teacher (an action for any pose)."""
 
 from __future__ import annotations
 
@@ -11,15 +12,16 @@ import torch
 from tensordict import TensorDictBase
 from torchrl.envs import EnvBase
 
-from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT
+from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT, HomeNavCore
 from abn_torchrl.envs.counterfactual import clutter_masks
 from abn_torchrl.envs.episodes import Episode
 from abn_torchrl.envs.evaluation import base_env, rollout_episode
+from abn_torchrl.envs.geodesic import GeodesicDistance
 from abn_torchrl.planning import PathNotFound, plan_path
 from abn_torchrl.scene.geometry import ClearanceMap
 
 # The scripted rows of Table I and what each reads besides the map: nothing, or the camera's entity ids
-BASELINE_INPUTS = {"follower": "blind", "oracle": "blind", "replanner": "entity_ids"}
+BASELINE_INPUTS = {"follower": "blind", "oracle": "blind", "replanner": "entity_ids", "geodesic": "entity_ids"}
 BASELINES = tuple(BASELINE_INPUTS)
 ORACLE_MARGINS_M = (0.15, 0.1, 0.06)  # clearance beyond the robot radius, widest first
 
@@ -109,35 +111,122 @@ class OracleFollower(_WaypointDriver):
         return true_map_path(episode, self.nav.config.robot_radius) if new_episode else None
 
 
+class SeenClutter:
+    """The clutter items the camera has seen this episode: an item counts once ``min_pixels`` of its pixels
+    nearer than ``sight_m`` are in a view (the segmentation's entity ids,
+    :func:`~abn_torchrl.envs.counterfactual.clutter_masks`). What a driver that knows the map and remembers
+    its views knows, and no more."""
+
+    def __init__(self, sight_m: float = 3.0, min_pixels: int = 8) -> None:
+        self.sight_m, self.min_pixels = sight_m, min_pixels
+        self.items: set[int] = set()
+        self._grid: ClearanceMap | None = None
+
+    def reset(self) -> None:
+        """A new episode: nothing seen."""
+        self.items, self._grid = set(), None
+
+    def look(self, core: HomeNavCore) -> bool:
+        """Add the items in the current view; whether one was new."""
+        masks = clutter_masks(core, self.sight_m)
+        sighted = {i for i, mask in enumerate(masks) if int(mask.sum()) >= self.min_pixels} - self.items
+        self.items |= sighted
+        if sighted:
+            self._grid = None
+        return bool(sighted)
+
+    def clearance_map(self, core: HomeNavCore) -> ClearanceMap:
+        """The clearance grid of the episode's home with the seen items added (kept until one more is seen)."""
+        if self._grid is None:
+            episode = core.episode
+            home = (episode.home or episode.world).clearance_map
+            items = [episode.world.layout.clutter[i] for i in sorted(self.items)]
+            self._grid = home.with_values(core.sampler.clutter.true_clearance(home, items)) if items else home
+        return self._grid
+
+
 class Replanner(_WaypointDriver):
     """A classical navigation stack with a perfect detector: it plans on the map plus the clutter items
-    its camera has seen this episode, and plans again from where it stands whenever it sees another.
-    An item counts as seen once ``min_pixels`` of its pixels nearer than ``sight_m`` are in a view (the
-    segmentation's entity ids, :func:`~abn_torchrl.envs.counterfactual.clutter_masks`). It knows no
-    more than a camera agent could have seen, so it is the teacher an agent with a memory can imitate.
-    Re-planning first tries the oracle's margins, then the robot's bare radius (it may stand close to
-    what it has just seen). Reads ``"pose"``; renders the entity ids once per step."""
+    its camera has seen this episode (:class:`SeenClutter`), and plans again from where it stands whenever
+    it sees another. It knows no more than a camera agent could have seen, so it is a teacher an agent with
+    a memory can imitate. Re-planning first tries the oracle's margins, then the robot's bare radius (it
+    may stand close to what it has just seen). Reads ``"pose"``; renders the entity ids once per step."""
 
     def __init__(self, env: EnvBase, tolerance_deg: float, sight_m: float = 3.0, min_pixels: int = 8) -> None:
         super().__init__(env, tolerance_deg)
-        self.sight_m, self.min_pixels = sight_m, min_pixels
-        self.seen: set[int] = set()
+        self._seen = SeenClutter(sight_m, min_pixels)
+
+    @property
+    def seen(self) -> set[int]:
+        """Indices (in ``episode.world.layout.clutter``) of the items seen this episode."""
+        return self._seen.items
 
     def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
         core = self.nav.core
         if new_episode:
-            self.seen = set()
-        masks = clutter_masks(core, self.sight_m)
-        sighted = {i for i, mask in enumerate(masks) if int(mask.sum()) >= self.min_pixels} - self.seen
-        if not (sighted or new_episode):
+            self._seen.reset()
+        if not (self._seen.look(core) or new_episode):
             return None
-        self.seen |= sighted
-        home = episode.home or episode.world
-        items = [episode.world.layout.clutter[i] for i in sorted(self.seen)]
-        values = self.nav.core.sampler.clutter.true_clearance(home.clearance_map, items) if items else None
-        grid = home.clearance_map.with_values(values) if items else home.clearance_map
-        radius = self.nav.config.robot_radius
-        return clear_path(grid, home.layout.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
+        grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
+        return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
+
+
+class GeodesicTeacher:
+    """An action for any pose: one step along the shortest path to the goal on the map plus the clutter
+    seen so far (:class:`SeenClutter`), as Habitat's ``ShortestPathFollower`` does on its known map. Of the
+    headings one to eight turns away (and the current one), the teacher takes the one whose forward step
+    lands nearest the goal by geodesic distance, and turns toward it, or drives if it is the current one.
+    The distances keep ``margin_m`` beyond the robot radius (the bare radius where the robot stands closer).
+
+    Unlike the path followers it needs no path from the episode's start, so it labels the states an agent
+    drives into (DAgger's expert, Ross et al. 2011); it recomputes its distance field (one Dijkstra) when
+    it sees a new item. Reads the env's state; one env, unbatched."""
+
+    def __init__(self, env: EnvBase, margin_m: float = 0.06, sight_m: float = 3.0, min_pixels: int = 8) -> None:
+        self.nav = base_env(env)
+        self.margin = margin_m
+        self._seen = SeenClutter(sight_m, min_pixels)
+        self._episode: Episode | None = None
+        self._fields: dict[float, tuple[GeodesicDistance, np.ndarray]] = {}
+
+    def _field(self, grid: ClearanceMap, margin: float) -> tuple[GeodesicDistance, np.ndarray]:
+        if margin not in self._fields:
+            cfg = self.nav.config
+            geodesic = GeodesicDistance.from_clearance(grid.values, grid.xs, grid.ys, cfg.robot_radius + margin)
+            self._fields[margin] = geodesic, geodesic.field(self._episode.goal, cfg.goal_radius)
+        return self._fields[margin]
+
+    def act(self) -> int:
+        """The teacher's action in the env's current state."""
+        core, cfg = self.nav.core, self.nav.config
+        if core.episode is not self._episode:
+            self._episode, self._fields = core.episode, {}
+            self._seen.reset()
+        if self._seen.look(core):
+            self._fields = {}
+        grid = self._seen.clearance_map(core)
+        x, y, yaw = core.pose
+        turn = math.radians(cfg.turn_deg)
+        turns = sorted(range(-8, 9), key=abs)  # the current heading first: ties go to the fewest turns
+        for margin in (self.margin, 0.0):
+            geodesic, field = self._field(grid, margin)
+            best, choice = math.inf, None
+            for k in turns:
+                heading = yaw + k * turn
+                end = (x + cfg.forward_step * math.cos(heading), y + cfg.forward_step * math.sin(heading))
+                swept = np.linspace((x, y), end, 6)
+                if min(grid.clearance_at(px, py) for px, py in swept) < cfg.robot_radius:
+                    continue
+                distance = geodesic.at(field, end)
+                if distance < best:
+                    best, choice = distance, k
+            if choice is not None:
+                return FORWARD if choice == 0 else TURN_LEFT if choice > 0 else TURN_RIGHT
+        return TURN_LEFT  # boxed in on the known map: turning is the only move that cannot collide
+
+    def __call__(self, tensordict: TensorDictBase) -> TensorDictBase:
+        tensordict.set("action", torch.tensor(self.act()))
+        return tensordict
 
 
 def baseline_policy(name: str, env: EnvBase):
@@ -149,6 +238,8 @@ def baseline_policy(name: str, env: EnvBase):
         return OracleFollower(env, tolerance)
     if name == "replanner":
         return Replanner(env, tolerance)
+    if name == "geodesic":
+        return GeodesicTeacher(env)
     raise ValueError(f"unknown baseline {name!r}; choose one of {list(BASELINES)}")
 
 

@@ -1,4 +1,5 @@
-"""Transforms from the env's raw observations to the network's inputs, and the replay buffer's n-step returns."""
+"""Transforms from the env's raw observations to the network's inputs, the training-only ones (stall termination,
+teacher labels), and the replay buffer's n-step returns."""
 
 from abn_torchrl.transforms.frame_stack import FrameStack, newest_frame
 from abn_torchrl.transforms.input_select import INPUT_CHANNELS, INPUT_TYPES, SelectInput
@@ -9,6 +10,7 @@ from abn_torchrl.transforms.segnet import SegNetSegmentation
 from abn_torchrl.transforms.stall_meter import StallMeter
 from abn_torchrl.transforms.stall_termination import StallTermination, ended_by_stall
 from abn_torchrl.transforms.subgoal import SubgoalEncoding
+from abn_torchrl.transforms.teacher_label import TeacherLabel
 
 __all__ = [
     "CLASS_COLORS",
@@ -23,6 +25,7 @@ __all__ = [
     "StallMeter",
     "StallTermination",
     "SubgoalEncoding",
+    "TeacherLabel",
     "WorkerMultiStep",
     "ended_by_stall",
     "newest_frame",

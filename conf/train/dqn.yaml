@@ -54,5 +54,8 @@ demos:                       # DQfD (Hester et al. 2018): a scripted teacher's d
   margin: 0.8                # large-margin loss: the teacher's action must beat every other by this (DQfD's 0.8)
   weight: 1.0                # of the large-margin loss, added to the TD loss on the demonstrations (DQfD's 1.0)
   pretrain_updates: 0        # optimiser steps on the demonstrations alone before the first collection
+teacher_labels:              # DAgger-style labels: the geodesic teacher's action in every state the agent visits
+  weight: 0.0                # > 0: this x the large-margin loss toward that action, on every replayed transition
+  margin: 0.8                # the teacher's action must beat every other by this
 logger: csv                  # csv | tensorboard
 torch_threads: 1             # per process; 2 CPUs are shared with the collector workers

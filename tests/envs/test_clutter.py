@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import torch
 
-from abn_torchrl.envs import HomeNavEnv, OracleFollower, Replanner, follow_episode
+from abn_torchrl.envs import GeodesicTeacher, HomeNavEnv, OracleFollower, Replanner, follow_episode
 from abn_torchrl.envs.clutter import ClutterConfig, densify
 from abn_torchrl.envs.evaluation import rollout_episode
 from abn_torchrl.envs.follower import true_map_path
@@ -124,6 +125,32 @@ def test_the_replanner_drives_round_the_clutter_it_sees_and_into_the_clutter_it_
         assert replanner.seen, f"seed {seed}: reached the goal without seeing the blocking item"
         rollout = rollout_episode(env, blindfolded, seed)
         assert not replanner.seen and env.core.collided_with_clutter, f"seed {seed}"
+
+
+def test_the_geodesic_teacher_reaches_the_goal_from_the_start_and_from_wherever_random_driving_left_it():
+    env = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, **SMALL)
+    teacher = GeodesicTeacher(env)
+    for seed in range(4):
+        rollout = rollout_episode(env, teacher, seed)
+        assert rollout["next", "success"][-1].item() and not rollout["next", "collision"].any(), f"seed {seed}"
+    rng, taken_over = np.random.default_rng(0), 0
+    for seed in range(8):
+        env.set_seed(seed)
+        state, moved = env.reset(), 0
+        for _ in range(12):  # a detour of random actions first: the teacher then starts where no path led
+            state = env.step(state.set("action", torch.tensor(int(rng.integers(3)))))["next"]
+            if state["done"].item():
+                break
+            moved += 1
+        if state["done"].item():  # the random driving crashed
+            continue
+        taken_over += 1
+        for _ in range(env.config.max_steps - moved):
+            state = env.step(teacher(state))["next"]
+            if state["done"].item():
+                break
+        assert state["success"].item() and not state["collision"].item(), f"seed {seed}: after {moved} random steps"
+    assert taken_over >= 4  # 5 of the 8 random detours end without a crash
 
 
 def test_bad_clutter_options_name_the_key():
