@@ -13,3 +13,4 @@ def test_options_added_since_a_checkpoint_get_the_values_it_was_trained_with_at_
     assert "shader" not in cfg.env and "model" not in cfg  # a group the checkpoint lacks is not invented
     older = stored_config({"config": {"train": {"lr": 1e-4}}})
     assert older.train.demos.frames == 0 and older.train.demos.teacher == "oracle"
+    assert older.train.teacher_labels.weight == 0.0

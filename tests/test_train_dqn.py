@@ -177,7 +177,7 @@ def test_teacher_labels_reach_the_replay_and_the_loss_and_their_agreement_is_log
         (["train.demos.pretrain_updates=-5"], r"train\.demos\.pretrain_updates must be >= 0"),
         (["train.prioritized_replay=true"], r"train\.demos with train\.prioritized_replay"),
         (["train.demos.frames=-1"], r"train\.demos\.frames must be a positive integer"),
-        (["train.demos.teacher=expert"], r"train\.demos\.teacher: unknown or empty \['expert'\]"),
+        (["train.demos.teacher=expert"], r"train\.demos\.teacher: unknown or empty \['expert'\]; choose from \["),
     ],
 )
 def test_bad_dqfd_and_teacher_label_configs_fail_fast_naming_the_key(compose_config, overrides, message):

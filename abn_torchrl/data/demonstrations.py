@@ -10,7 +10,7 @@ from torchrl.envs import EnvBase
 
 from abn_torchrl.envs.follower import baseline_policy
 
-TEACHERS = ("replanner", "oracle")  # the scripted drivers that reach the goal round the clutter
+TEACHERS = ("replanner", "geodesic", "oracle")  # the scripted drivers that reach the goal round the clutter
 
 
 def demonstrations(
@@ -19,8 +19,9 @@ def demonstrations(
     """``frames`` steps of ``teacher`` (``TEACHERS``) in the env ``env_fn()`` builds, as torchrl ``Collector``
     batches of ``frames_per_batch``: the same keys, trajectory ids and automatic resets as the DQN's own
     batches, so they go through the same n-step transform into a replay buffer. The observations are the
-    camera's; the actions come from the teacher's plan: the ``replanner``'s
-    (:class:`~abn_torchrl.envs.follower.Replanner`) knows the map and the clutter it has seen, what the
+    camera's; the actions come from the teacher's plan: the ``replanner``
+    (:class:`~abn_torchrl.envs.follower.Replanner`) and the ``geodesic`` teacher
+    (:class:`~abn_torchrl.envs.follower.GeodesicTeacher`) know the map and the clutter they have seen, what the
     agent could know; the ``oracle``'s (:class:`~abn_torchrl.envs.follower.OracleFollower`) knows all the
     clutter from the first step, which no camera agent can imitate everywhere."""
     if teacher not in TEACHERS:

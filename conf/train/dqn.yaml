@@ -49,7 +49,8 @@ stall_penalty: -15.0         # this added to the reward (a stall then costs what
 demos:                       # DQfD (Hester et al. 2018): a scripted teacher's driving as demonstrations
   frames: 0                  # > 0: this many teacher steps in the training env (seeds.demos), collected before training
   teacher: oracle            # oracle: plans on the true map from the first step (v29's); replanner: plans on the map
-                             # plus the clutter its camera has seen, again at each new sighting (what the agent could know)
+                             # plus the clutter its camera has seen, again at each new sighting (what the agent could
+                             # know); geodesic: the shortest way on that map from any pose (train.teacher_labels')
   ratio: 0.25                # share of every replayed batch drawn from them (Ape-X DQfD's 0.25); 0: pre-training only
   margin: 0.8                # large-margin loss: the teacher's action must beat every other by this (DQfD's 0.8)
   weight: 1.0                # of the large-margin loss, added to the TD loss on the demonstrations (DQfD's 1.0)

@@ -37,5 +37,6 @@ def test_a_teacher_drives_the_clutter_episodes_to_their_goals_as_collector_batch
 
 
 def test_an_unknown_teacher_is_refused_before_an_env_is_built():
-    with pytest.raises(ValueError, match=r"unknown teacher 'expert'; choose one of \['replanner', 'oracle'\]"):
+    choices = r"\['replanner', 'geodesic', 'oracle'\]"
+    with pytest.raises(ValueError, match=rf"unknown teacher 'expert'; choose one of {choices}"):
         next(demonstrations(lambda: pytest.fail("built an env"), "expert", frames=64, frames_per_batch=64))
