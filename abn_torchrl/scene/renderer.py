@@ -99,7 +99,9 @@ class HomeRenderer:
     The SAPIEN scene and camera live as long as this object; :meth:`load` swaps the layout by
     rebuilding the actors in place (milliseconds), avoiding the first render of a new
     scene; clutter items are entities of their own, replaced without touching the home. Semantic
-    ids come from a lookup table from entity id to class filled while building.
+    ids come from a lookup table from entity id to class filled while building. The last picture's
+    positions and entity ids are kept, so asking again about the same pose in the same scene
+    (:meth:`entity_view`, :meth:`world_points`) renders nothing.
     """
 
     def __init__(self, camera: CameraConfig, appearance: Appearance) -> None:
@@ -117,6 +119,8 @@ class HomeRenderer:
         self._clutter: tuple[Furniture, ...] = ()
         self._class_of_id = np.full(1, WALL, dtype=np.uint8)  # id 0 (background) counts as wall
         self.layout: Layout | None = None
+        self._picture_pose: tuple[float, float, float] | None = None  # where the camera's last picture is from
+        self._position: np.ndarray | None = None  # that picture's PositionSegmentation, once fetched
         self.camera = self.scene.add_camera(
             "front", camera.image_size, camera.image_size, math.radians(camera.fov_deg), camera.near, camera.far
         )
@@ -168,6 +172,7 @@ class HomeRenderer:
         in the same home replaces the clutter entities alone."""
         if layout == self.layout:
             return
+        self._picture_pose = None
         if layout.mapped() != self._mapped:
             self._build_home(layout.mapped())
             self._set_clutter(())
@@ -188,11 +193,13 @@ class HomeRenderer:
         chosen = range(len(self._clutter_entities)) if indices is None else indices
         entities = [self._clutter_entities[i] for i in chosen]
         poses = [entity.get_pose() for entity in entities]
+        self._picture_pose = None
         try:
             for entity, pose in zip(entities, poses, strict=True):
                 entity.set_pose(sapien.Pose([pose.p[0], pose.p[1], -50.0], pose.q))
             yield
         finally:
+            self._picture_pose = None
             for entity, pose in zip(entities, poses, strict=True):
                 entity.set_pose(pose)
 
@@ -202,16 +209,27 @@ class HomeRenderer:
 
     def entity_view(self, pose: tuple[float, float, float]) -> tuple[np.ndarray, np.ndarray]:
         """Per-pixel entity ids (H, W) and noise-free depth (H, W) in metres from robot ``pose``."""
-        position = self._take_picture(pose).get_picture("PositionSegmentation")
+        position = self._position_picture(pose)
         return position[..., 3].astype(np.int64), np.clip(position[..., 2] * -1e-3, 0.0, self.camera_config.far)
 
     def world_points(self) -> np.ndarray:
         """World-frame xyz (N, 3) in metres of the pixels of the last picture (``render`` or ``entity_view``
         took it) that hit a surface."""
-        local = self.camera.get_picture("PositionSegmentation")[..., :3].reshape(-1, 3)
+        if self._picture_pose is None:
+            raise RuntimeError("world_points() needs a picture of this scene: call render() or entity_view() first")
+        local = self._position_picture(self._picture_pose)[..., :3].reshape(-1, 3)
         local = local[local[:, 2] != 0] * 1e-3
         model = self.camera.get_model_matrix()
         return local @ model[:3, :3].T + model[:3, 3]
+
+    def _position_picture(self, pose: tuple[float, float, float]) -> np.ndarray:
+        """The ``PositionSegmentation`` picture from ``pose``: the kept one if the last picture of this scene
+        was taken there."""
+        if self._picture_pose != tuple(pose):
+            self._take_picture(pose)
+        if self._position is None:
+            self._position = self.camera.get_picture("PositionSegmentation")
+        return self._position
 
     def _take_picture(self, pose: tuple[float, float, float]) -> sapien.render.RenderCameraComponent:
         if self.layout is None:
@@ -221,6 +239,7 @@ class HomeRenderer:
         self.camera.set_entity_pose(sapien.Pose([x, y, cam.height], _yaw_pitch_quat(yaw, math.radians(cam.pitch_deg))))
         self.scene.update_render()
         self.camera.take_picture()
+        self._picture_pose, self._position = tuple(pose), None
         return self.camera
 
     def _build_home(self, layout: Layout) -> None:
@@ -303,7 +322,7 @@ class HomeRenderer:
                 rgb = apply_camera_noise(rgb, self.appearance.camera_noise, rng or np.random.default_rng())
             out["rgb"] = (rgb * 255 + 0.5).astype(np.uint8)
         if "depth" in sensors or "semantic" in sensors:
-            position = self.camera.get_picture("PositionSegmentation")
+            position = self._position_picture(pose)
             if "semantic" in sensors:
                 out["semantic"] = self._class_of_id[position[..., 3]]
             if "depth" in sensors:

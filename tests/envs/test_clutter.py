@@ -3,6 +3,8 @@ and detours that resume the sub-goal sequence."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import torch
@@ -151,6 +153,36 @@ def test_the_geodesic_teacher_reaches_the_goal_from_the_start_and_from_wherever_
                 break
         assert state["success"].item() and not state["collision"].item(), f"seed {seed}: after {moved} random steps"
     assert taken_over >= 4  # 5 of the 8 random detours end without a crash
+
+
+def test_a_view_is_rendered_once_per_pose_and_scene_and_again_when_the_clutter_is_hidden(cluttered, monkeypatch):
+    renderer = cluttered.core.renderer
+    pictures = []
+    take_picture = renderer._take_picture
+    monkeypatch.setattr(renderer, "_take_picture", lambda pose: pictures.append(pose) or take_picture(pose))
+    for _, episode in episodes(cluttered):  # from the start, facing the first item
+        (x, y, _), (cx, cy) = episode.start, episode.world.layout.clutter[0].position
+        facing = (x, y, math.atan2(cy - y, cx - x))
+        cluttered.core.renderer.render(facing, ("semantic",))
+        if np.isin(renderer.entity_view(facing)[0], renderer.clutter_entity_ids).any():
+            break
+    else:
+        pytest.fail("no start sees its first clutter item")
+    before = len(pictures)
+    ids, depth = renderer.entity_view(facing)
+    points = renderer.world_points()
+    assert len(pictures) == before  # the render's picture, not a new one
+    renderer.entity_view((x, y, facing[2] + math.pi))
+    again, again_depth = renderer.entity_view(facing)
+    assert len(pictures) == before + 2
+    np.testing.assert_array_equal(again, ids)
+    np.testing.assert_array_equal(again_depth, depth)
+    np.testing.assert_array_equal(renderer.world_points(), points)
+    with renderer.clutter_hidden():
+        hidden = renderer.entity_view(facing)[0]
+    assert len(pictures) == before + 3 and not np.isin(hidden, renderer.clutter_entity_ids).any()
+    np.testing.assert_array_equal(renderer.entity_view(facing)[0], ids)  # the items back, and a new picture
+    assert len(pictures) == before + 4
 
 
 def test_bad_clutter_options_name_the_key():
