@@ -174,8 +174,9 @@ class Replanner(_WaypointDriver):
 class GeodesicTeacher:
     """An action for any pose: one step along the shortest path to the goal on the map plus the clutter
     seen so far (:class:`SeenClutter`), as Habitat's ``ShortestPathFollower`` does on its known map. Of the
-    headings one to eight turns away (and the current one), the teacher takes the one whose forward step
-    lands nearest the goal by geodesic distance, and turns toward it, or drives if it is the current one.
+    headings up to half a revolution of turns away (and the current one), the teacher takes the one whose
+    forward step lands nearest the goal by geodesic distance, and turns toward it, or drives if it is the
+    current one.
     The distances keep ``margin_m`` beyond the robot radius (the bare radius where the robot stands closer).
 
     Unlike the path followers it needs no path from the episode's start, so it labels the states an agent
@@ -206,8 +207,8 @@ class GeodesicTeacher:
             self._fields = {}
         grid = self._seen.clearance_map(core)
         x, y, yaw = core.pose
-        turn = math.radians(cfg.turn_deg)
-        turns = sorted(range(-8, 9), key=abs)  # the current heading first: ties go to the fewest turns
+        turn, most = math.radians(cfg.turn_deg), math.ceil(180 / cfg.turn_deg)
+        turns = sorted(range(-most, most + 1), key=abs)  # the current heading first: ties go to the fewest turns
         for margin in (self.margin, 0.0):
             geodesic, field = self._field(grid, margin)
             best, choice = math.inf, None
