@@ -207,21 +207,18 @@ class GeodesicTeacher:
             self._fields = {}
         grid = self._seen.clearance_map(core)
         x, y, yaw = core.pose
-        turn, most = math.radians(cfg.turn_deg), math.ceil(180 / cfg.turn_deg)
-        turns = sorted(range(-most, most + 1), key=abs)  # the current heading first: ties go to the fewest turns
+        most = math.ceil(180 / cfg.turn_deg)
+        turns = np.array(sorted(range(-most, most + 1), key=abs))  # the current heading first: ties go to the fewest
+        headings = yaw + turns * math.radians(cfg.turn_deg)
+        start = np.array([x, y])
+        ends = start + cfg.forward_step * np.stack([np.cos(headings), np.sin(headings)], axis=1)
+        swept = start + np.linspace(0.0, 1.0, 6)[None, :, None] * (ends - start)[:, None, :]  # (turns, 6, 2)
+        free = grid.clearance_at_points(swept).reshape(len(turns), -1).min(axis=1) >= cfg.robot_radius
         for margin in (self.margin, 0.0):
             geodesic, field = self._field(grid, margin)
-            best, choice = math.inf, None
-            for k in turns:
-                heading = yaw + k * turn
-                end = (x + cfg.forward_step * math.cos(heading), y + cfg.forward_step * math.sin(heading))
-                swept = np.linspace((x, y), end, 6)
-                if min(grid.clearance_at(px, py) for px, py in swept) < cfg.robot_radius:
-                    continue
-                distance = geodesic.at(field, end)
-                if distance < best:
-                    best, choice = distance, k
-            if choice is not None:
+            distance = np.where(free, geodesic.at_points(field, ends), np.inf)
+            if np.isfinite(distance).any():
+                choice = turns[int(np.argmin(distance))]
                 return FORWARD if choice == 0 else TURN_LEFT if choice > 0 else TURN_RIGHT
         return TURN_LEFT  # boxed in on the known map: turning is the only move that cannot collide
 

@@ -62,11 +62,18 @@ class GeodesicDistance:
         return dijkstra(self.graph, directed=False, indices=nearest) + offsets[nearest] - radius
 
     def at(self, field: np.ndarray, point) -> float:
-        """``field`` at ``point``: the best free cell of the 3 x 3 cells around it plus the way there."""
-        point = np.asarray(point, dtype=np.float64)
-        row, col = ((point - self.origin) / self.resolution).astype(int)[::-1]
-        window = self.node[max(0, row - 1) : row + 2, max(0, col - 1) : col + 2].ravel()
-        window = window[window >= 0]
-        if not len(window):
-            return math.inf
-        return float((field[window] + np.linalg.norm(self.centres[window] - point, axis=1)).min())
+        """``field`` at ``point``: the best free cell of the 3 x 3 cells around it plus the way there (inf if
+        none is free, or off the grid)."""
+        return float(self.at_points(field, point)[0])
+
+    def at_points(self, field: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """:meth:`at` of each of ``points`` (N, 2) at once."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        cells = np.floor((points - self.origin) / self.resolution).astype(int)[:, ::-1]  # (row, col)
+        offsets = np.array([(dr, dc) for dr in (-1, 0, 1) for dc in (-1, 0, 1)])
+        rows, cols = (cells[:, None, :] + offsets[None]).transpose(2, 0, 1)  # (N, 9) each
+        height, width = self.node.shape
+        inside = (rows >= 0) & (rows < height) & (cols >= 0) & (cols < width)
+        node = np.where(inside, self.node[rows.clip(0, height - 1), cols.clip(0, width - 1)], -1)
+        way = np.linalg.norm(self.centres[node] - points[:, None, :], axis=-1)
+        return np.where(node >= 0, field[node] + way, np.inf).min(axis=1)

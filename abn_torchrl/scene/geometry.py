@@ -92,6 +92,16 @@ class ClearanceMap:
         grid.values = values
         return grid
 
+    def clearance_at_points(self, points: np.ndarray) -> np.ndarray:
+        """:meth:`clearance_at` of each of ``points`` (N, 2) at once."""
+        points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        cols = np.floor((points[:, 0] - self.bounds[0]) / self.resolution).astype(np.int64)
+        rows = np.floor((points[:, 1] - self.bounds[2]) / self.resolution).astype(np.int64)
+        inside = (rows >= 0) & (rows < self.values.shape[0]) & (cols >= 0) & (cols < self.values.shape[1])
+        out = np.zeros(len(points))
+        out[inside] = self.values[rows[inside], cols[inside]]
+        return out
+
     def clearance_at(self, x: float, y: float) -> float:
         """Clearance of the grid cell containing (x, y); 0 outside the bounds."""
         col = math.floor((x - self.bounds[0]) / self.resolution)

@@ -27,6 +27,17 @@ def test_open_floor_distance_is_euclidean_within_the_grid_error():
     assert geodesic.at(field, (4.05, 2.0)) < 0.05
 
 
+def test_at_points_is_at_of_each_point_and_inf_in_the_wall_and_off_the_grid():
+    geodesic = geodesic_in(WALL)
+    field = geodesic.field((4.0, 2.0), 0.2)
+    points = np.random.default_rng(0).uniform(0.0, 5.0, size=(300, 2))  # on the floor, beside the wall, in it
+    distances = geodesic.at_points(field, points)
+    np.testing.assert_array_equal(distances, [geodesic.at(field, point) for point in points])
+    in_wall = (np.abs(points[:, 0] - 2.5) < 0.1 + RADIUS - 0.1) & (np.abs(points[:, 1] - 2.0) < 1.5)
+    assert in_wall.any() and np.isinf(distances[in_wall]).all() and np.isfinite(distances[~in_wall]).any()
+    assert np.isinf(geodesic.at_points(field, [(-1.0, 2.0), (2.0, 7.0)])).all()
+
+
 def test_the_way_round_a_wall_is_longer_than_the_straight_line():
     geodesic = geodesic_in(WALL)
     field = geodesic.field((4.0, 2.0), 0.2)

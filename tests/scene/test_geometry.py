@@ -168,6 +168,15 @@ def test_clearance_map_is_within_half_a_cell_diagonal_of_the_exact_value(living_
     assert (approx > 0).any() and (approx == 0).any()  # the sample hits both free space and obstacles
 
 
+def test_clearance_at_points_is_clearance_at_of_each_point_outside_the_bounds_too(living_room_map):
+    cmap = living_room_map[1]
+    xmin, xmax, ymin, ymax = cmap.bounds
+    points = np.random.default_rng(1).uniform([xmin - 0.5, ymin - 0.5], [xmax + 0.5, ymax + 0.5], size=(500, 2))
+    expected = [cmap.clearance_at(x, y) for x, y in points]
+    np.testing.assert_array_equal(cmap.clearance_at_points(points), expected)
+    assert (cmap.clearance_at_points(points) == 0).sum() > (np.array(expected) > 0).sum() * 0.05  # outside: 0
+
+
 def test_clearance_map_cell_holds_its_centre_value(living_room_map):
     footprints, cmap = living_room_map
     x, y = cmap.xs[37], cmap.ys[52]
