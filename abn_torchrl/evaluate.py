@@ -192,9 +192,9 @@ def evaluate_baseline(
 ) -> dict:  # fmt: skip
     """A scripted row without a checkpoint in ``env`` with the column's homes (no sensor is rendered):
     ``follower``, the sub-goal follower (the paper's map alone, blind); ``oracle``, which plans on the true
-    map, clutter included (a privileged upper bound for the action set); ``replanner``, which plans on the
-    map plus the clutter items it has seen in the camera's entity ids (a classical navigation stack with a
-    perfect detector)."""
+    map, clutter included (a privileged upper bound for the action set); ``replanner`` and ``geodesic``,
+    which know the map plus the clutter items seen in the camera's entity ids (a classical navigation stack
+    with a perfect detector: RRT* again at each sighting, or the shortest way from any pose)."""
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
     env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
     result = evaluate_policy(name, name, env_cfg, column, trials, seed, plots_per_layout, run_dir)
