@@ -177,6 +177,15 @@ def test_clearance_at_points_is_clearance_at_of_each_point_outside_the_bounds_to
     assert (cmap.clearance_at_points(points) == 0).sum() > (np.array(expected) > 0).sum() * 0.05  # outside: 0
 
 
+def test_with_values_shares_the_grid_and_refuses_another_shape(living_room_map):
+    cmap = living_room_map[1]
+    halved = cmap.with_values(cmap.values / 2)
+    x, y = cmap.xs[37], cmap.ys[52]
+    assert halved.clearance_at(x, y) == cmap.clearance_at(x, y) / 2 and halved.bounds == cmap.bounds
+    with pytest.raises(ValueError, match=r"values must have the grid's shape \(120, 140\), got \(2, 2\)"):
+        cmap.with_values(np.zeros((2, 2)))
+
+
 def test_clearance_map_cell_holds_its_centre_value(living_room_map):
     footprints, cmap = living_room_map
     x, y = cmap.xs[37], cmap.ys[52]
