@@ -180,6 +180,16 @@ def test_a_missing_checkpoint_is_one_clear_error(tmp_path, monkeypatch):
     assert "does not exist" in message and "\n" not in message and not (tmp_path / "navigation.json").exists()
 
 
+def test_an_empty_checkpoint_list_runs_the_baselines_alone(tmp_path, monkeypatch):
+    args = ["checkpoint=[]", "baselines=[follower]", "columns=[seen]", "trials=1", "env.image_size=16",
+            f"hydra.run.dir={tmp_path}"]  # fmt: skip
+    monkeypatch.setattr(sys, "argv", ["evaluate", *args])
+    evaluate_main()
+    rows = json.loads((tmp_path / "navigation.json").read_text())
+    rows = rows if isinstance(rows, list) else [rows]
+    assert [(r["agent"], r["column"], r["checkpoint"]) for r in rows] == [("follower", "seen", None)]
+
+
 def test_a_runs_best_and_last_checkpoints_get_different_names(tmp_path):
     run = tmp_path / "v11_sem" / "checkpoints"
     run.mkdir(parents=True)
