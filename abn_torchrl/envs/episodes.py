@@ -52,7 +52,7 @@ class Episode:
     ``world`` is where the robot drives and what it sees, clutter included; the path was planned
     on the map without the clutter. ``subgoal_reach`` (M,): per sub-goal, how far from it the
     nearest point is where the robot fits (0 unless clutter covers it). ``home`` is ``world`` without
-    the clutter (the sampler's world, whose clearance grid is cached per home)."""
+    the clutter (the sampler's world, whose clearance grid is cached per home; the sampler always sets it)."""
 
     world: World
     start: tuple[float, float, float]

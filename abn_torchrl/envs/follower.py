@@ -139,7 +139,7 @@ class SeenClutter:
         """The clearance grid of the episode's home with the seen items added (kept until one more is seen)."""
         if self._grid is None:
             episode = core.episode
-            home = (episode.home or episode.world).clearance_map
+            home = episode.home.clearance_map
             items = [episode.world.layout.clutter[i] for i in sorted(self.items)]
             self._grid = home.with_values(core.sampler.clutter.true_clearance(home, items)) if items else home
         return self._grid

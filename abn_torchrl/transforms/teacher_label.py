@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 import torch
 from tensordict import TensorDictBase
-from torchrl.data import Categorical, Composite
+from torchrl.data import Composite
 from torchrl.envs import EnvBase
 from torchrl.envs.transforms import Transform
 
@@ -21,14 +21,12 @@ class TeacherLabel(Transform):
 
     Args:
         make_teacher: builds the teacher for an env.
-        n_actions: the size of the action set.
-        out_key: the label written.
+        out_key: the label written, specified as the env's action.
     """
 
-    def __init__(self, make_teacher: Callable[[EnvBase], object], n_actions: int = 3,
-                 out_key: str = "teacher_action") -> None:  # fmt: skip
+    def __init__(self, make_teacher: Callable[[EnvBase], object], out_key: str = "teacher_action") -> None:
         super().__init__(in_keys=[], out_keys=[out_key])
-        self.make_teacher, self.n_actions = make_teacher, n_actions
+        self.make_teacher = make_teacher
         self._teacher = None
 
     def _label(self, tensordict: TensorDictBase) -> TensorDictBase:
@@ -49,6 +47,5 @@ class TeacherLabel(Transform):
         return self._label(tensordict_reset)
 
     def transform_observation_spec(self, observation_spec: Composite) -> Composite:
-        observation_spec[self.out_keys[0]] = Categorical(self.n_actions, shape=observation_spec.shape,
-                                                         device=observation_spec.device)  # fmt: skip
+        observation_spec[self.out_keys[0]] = self.parent.action_spec.clone()  # a label is an action
         return observation_spec
