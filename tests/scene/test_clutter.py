@@ -40,13 +40,14 @@ def test_every_kind_has_the_required_kinds_and_a_footprint():
 @pytest.mark.parametrize("kind", list(CLUTTER_KINDS))
 def test_clutter_is_seen_by_every_sensor_as_furniture(renderer, empty_room, kind):
     renderer.load(empty_room)
-    bare = renderer.render(VIEW, ("rgb", "depth", "semantic"))
+    bare = renderer.render(VIEW, ("rgb", "depth", "semantic"), rng=np.random.default_rng(0))
     renderer.load(dataclasses.replace(empty_room, clutter=(item(kind),)))
-    seen = renderer.render(VIEW, ("rgb", "depth", "semantic"))
+    seen = renderer.render(VIEW, ("rgb", "depth", "semantic"), rng=np.random.default_rng(0))
     mask = seen["semantic"] == FURNITURE
     assert mask.sum() > 20 and FURNITURE not in bare["semantic"]
     nearer = seen["depth"][0][mask] < bare["depth"][0][mask] - 0.02  # than the floor or wall behind it
-    assert nearer.mean() > 0.75  # all but where it stands on the floor (and, in the real look, depth noise)
+    # all but where it stands on the floor, less the real look's depth noise and dropout (0.77-0.90 over 20 seeds)
+    assert nearer.mean() > 0.7
     assert np.abs(seen["rgb"][mask].astype(int) - bare["rgb"][mask].astype(int)).mean() > 5
 
 
