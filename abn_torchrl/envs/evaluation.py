@@ -6,7 +6,6 @@ import math
 from collections.abc import Callable, Iterable
 
 import numpy as np
-from scipy.stats import binomtest
 from tensordict import TensorDictBase
 from torchrl.envs import EnvBase
 
@@ -15,6 +14,8 @@ from abn_torchrl.envs.home_nav import HomeNavEnv
 
 def success_interval(successes: int, trials: int) -> tuple[float, float]:
     """Wilson score 95 % interval of a rate (scipy's ``binomtest``): honest at 0 or N of few trials."""
+    from scipy.stats import binomtest  # here, not with the module: scipy.stats adds ~1 s to every worker's start
+
     ci = binomtest(successes, trials).proportion_ci(confidence_level=0.95, method="wilson")
     return float(ci.low), float(ci.high)
 

@@ -1,4 +1,7 @@
-"""HomeNavGymEnv: the home navigation task as a Gymnasium env (registered as ``abn_torchrl/HomeNav-v0``)."""
+"""HomeNavGymEnv: the home navigation task as a Gymnasium env (registered as ``abn_torchrl/HomeNav-v0``).
+
+matplotlib is imported by :meth:`HomeNavGymEnv.render`, not with the module (see :mod:`abn_torchrl.scene.topdown`).
+"""
 
 from __future__ import annotations
 
@@ -8,9 +11,6 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.patches import Circle
 
 from abn_torchrl.envs.core import HomeNavConfig, HomeNavCore
 from abn_torchrl.envs.specs import observation_fields
@@ -104,6 +104,10 @@ class HomeNavGymEnv(gym.Env):
         episode = self.core.episode
         if episode is None:
             raise RuntimeError("call reset() before render()")
+        from matplotlib.backends.backend_agg import FigureCanvasAgg
+        from matplotlib.figure import Figure
+        from matplotlib.patches import Circle
+
         cfg = self.config
         fig = Figure(figsize=(6.4, 4.8), dpi=60)
         canvas = FigureCanvasAgg(fig)

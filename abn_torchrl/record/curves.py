@@ -1,17 +1,17 @@
-"""Learning curves from the scalars a torchrl ``CSVLogger`` wrote."""
+"""Learning curves from the scalars a torchrl ``CSVLogger`` wrote.
+
+matplotlib is imported by :func:`plot_learning_curves`, not with the module: every collector worker
+imports ``train_dqn``, hence this module (see :mod:`abn_torchrl.scene.topdown`).
+"""
 
 from __future__ import annotations
 
 from collections.abc import Iterable
 from pathlib import Path
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from abn_torchrl.atomic import save_figure, write_text_atomic  # noqa: E402
+from abn_torchrl.atomic import save_figure, write_text_atomic
 
 
 def read_csv_scalars(log_dir: str | Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -61,7 +61,10 @@ def plot_learning_curves(
     present = [name for name in names if name in scalars]
     if not present:  # e.g. a TensorBoard-only run: nothing written as CSV
         return None
-    fig, axes = plt.subplots(len(present), 1, figsize=(7, 2.2 * max(1, len(present))), dpi=120, squeeze=False)
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7, 2.2 * max(1, len(present))), dpi=120)
+    axes = fig.subplots(len(present), 1, squeeze=False)
     for ax, name in zip(axes[:, 0], present, strict=True):
         steps, values = scalars[name]
         ax.plot(steps, values, color="#9bb7d4", lw=0.8)
@@ -75,6 +78,4 @@ def plot_learning_curves(
     if title:
         axes[0, 0].set_title(title)
     fig.tight_layout()
-    path = save_figure(fig, filename)
-    plt.close(fig)
-    return path
+    return save_figure(fig, filename)

@@ -1,22 +1,23 @@
-"""The camera-reliance figure: per agent, how often clutter in view decides its action."""
+"""The camera-reliance figure: per agent, how often clutter in view decides its action.
+
+matplotlib is imported by :func:`save_reliance_figure`, not with the module (see :mod:`abn_torchrl.record.curves`).
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from abn_torchrl.atomic import save_figure  # noqa: E402
-from abn_torchrl.envs.evaluation import success_interval  # noqa: E402
+from abn_torchrl.atomic import save_figure
+from abn_torchrl.envs.evaluation import success_interval
 
 
 def save_reliance_figure(results: list[dict], filename: str | Path) -> Path:
     """Horizontal bars of each result's ``camera_reliance`` share with its Wilson 95 % interval."""
+    from matplotlib.figure import Figure
+
     rows = [r for r in results if r["camera_reliance"]["states"]]
-    fig, ax = plt.subplots(figsize=(6.4, 0.5 * len(rows) + 1.4), dpi=130)
+    fig = Figure(figsize=(6.4, 0.5 * len(rows) + 1.4), dpi=130)
+    ax = fig.subplots()
     for i, r in enumerate(rows):
         c = r["camera_reliance"]
         low, high = success_interval(c["changed"], c["states"])
@@ -31,5 +32,4 @@ def save_reliance_figure(results: list[dict], filename: str | Path) -> Path:
     ax.set_title("Camera reliance (counterfactual render without the clutter)", fontsize=9)
     fig.tight_layout()
     save_figure(fig, filename)
-    plt.close(fig)
     return Path(filename)

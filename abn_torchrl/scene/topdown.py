@@ -1,26 +1,30 @@
-"""Top-down maps of a layout, optionally with start, goal, RRT* path, sub-goals and trajectory."""
+"""Top-down maps of a layout, optionally with start, goal, RRT* path, sub-goals and trajectory.
+
+matplotlib is imported by the functions that draw, not with the module: every collector worker imports
+this module (through :mod:`abn_torchrl.scene`), and matplotlib would add about 0.5 s to each start
+(``benchmarks/import_time.py``).
+"""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+from abn_torchrl.atomic import save_figure
+from abn_torchrl.scene.geometry import rect_corners
+from abn_torchrl.scene.layout import Layout, items_footprints
 
-from abn_torchrl.atomic import save_figure  # noqa: E402
-from abn_torchrl.scene.geometry import rect_corners  # noqa: E402
-from abn_torchrl.scene.layout import Layout, items_footprints  # noqa: E402
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
 
 WALL_COLOR, FURNITURE_COLOR, FLOOR_COLOR, CLUTTER_COLOR = "#4a4a5a", "#c8553d", "#f3ead8", "#7b3fa0"
 
 
 def draw_layout(
-    ax: plt.Axes,
+    ax: Axes,
     layout: Layout,
     robot_height: float = 1.0,
     start: tuple[float, ...] | None = None,
@@ -32,6 +36,8 @@ def draw_layout(
 ) -> None:
     """Draw the collision footprints of ``layout`` (what the robot can bump into: walls, mapped
     furniture, and hatched in purple the unmapped clutter) and the overlays."""
+    from matplotlib.patches import Circle, Polygon
+
     t = layout.wall_thickness
     ax.add_patch(Polygon([(0, 0), (layout.size[0], 0), layout.size, (0, layout.size[1])], color=FLOOR_COLOR, zorder=0))
     walls = [box.rect for box in layout.wall_boxes() if box.z0 < robot_height]
@@ -73,9 +79,10 @@ def draw_layout(
 
 def save_topdown(filename: str | Path, layout: Layout, **overlays) -> Path:
     """Write a top-down PNG of ``layout`` with optional overlays (see :func:`draw_layout`)."""
-    fig, ax = plt.subplots(figsize=(7.4, 6 * layout.size[1] / layout.size[0] + 0.4), dpi=130)
-    draw_layout(ax, layout, **overlays)
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7.4, 6 * layout.size[1] / layout.size[0] + 0.4), dpi=130)
+    draw_layout(fig.subplots(), layout, **overlays)
     fig.tight_layout()
     save_figure(fig, filename)
-    plt.close(fig)
     return Path(filename)
