@@ -49,7 +49,9 @@ def main() -> None:
     parser.add_argument("--modules", nargs="+", default=["abn_torchrl.envs", "abn_torchrl.train_dqn"])
     parser.add_argument("--out", type=Path, default=ROOT / "outputs" / "benchmarks" / "import_time.json")
     args = parser.parse_args()
-    commits = {"before": args.before, "after": args.after}
+    commits = {name: subprocess.run(["git", "rev-parse", "--short", rev], cwd=ROOT, check=True, capture_output=True,
+                                    text=True).stdout.strip()
+               for name, rev in (("before", args.before), ("after", args.after))}  # fmt: skip
     seconds = {(name, module): [] for name in commits for module in args.modules}
     loaded = {}
     with tempfile.TemporaryDirectory() as scratch:
