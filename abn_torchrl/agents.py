@@ -49,7 +49,7 @@ ADDED_OPTIONS = {
               "stall_penalty": -15.0, "save_replay": True,
               "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
                         "pretrain_updates": 0},
-              "teacher_labels": {"weight": 0.0, "margin": 0.8}},
+              "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0}},
 }  # fmt: skip
 
 

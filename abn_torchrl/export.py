@@ -48,8 +48,9 @@ def describe_training(state: dict) -> list[str]:
                   "updates (`train.demos`)"]  # fmt: skip
     labels = train.get("teacher_labels", {})
     if labels.get("weight"):
+        anneal = f", falling linearly to 0 at {labels['anneal_frames']} frames" if labels.get("anneal_frames") else ""
         lines += [f"- the geodesic teacher's action on every replayed state, large margin {labels['margin']:g} x "
-                  f"{labels['weight']:g} (`train.teacher_labels`)"]  # fmt: skip
+                  f"{labels['weight']:g}{anneal} (`train.teacher_labels`)"]  # fmt: skip
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 

@@ -106,6 +106,7 @@ class TeacherLabelsConfig:
 
     weight: float = MISSING
     margin: float = MISSING
+    anneal_frames: int = MISSING
 
 
 @dataclass
@@ -195,6 +196,9 @@ class TrainConfig:
             raise ValueError(f"train.teacher_labels.weight must be >= 0 (0: off), got {self.teacher_labels.weight!r}")
         if self.teacher_labels.weight:
             _above_zero(self.teacher_labels, "train.teacher_labels", "margin")
+        if self.teacher_labels.anneal_frames < 0:  # an int: the schema's type
+            raise ValueError("train.teacher_labels.anneal_frames must be >= 0 (0: a constant weight), got "
+                             f"{self.teacher_labels.anneal_frames!r}")  # fmt: skip
 
     def _check_demos(self) -> None:
         from abn_torchrl.data.demonstrations import TEACHERS

@@ -216,7 +216,13 @@ class Learner:
             self.stored_keys = [*STORED_KEYS, TEACHER_KEY]
             self.teacher = LargeMarginLoss(self.actor, t.teacher_labels.margin)
             self.teacher.set_keys(action=TEACHER_KEY)
-            self.teacher_weight = t.teacher_labels.weight
+            self.teacher_labels = t.teacher_labels
+
+    def teacher_weight(self, frames: int) -> float:
+        """The labels' weight after ``frames`` collected frames: ``train.teacher_labels.weight``, falling
+        linearly to 0 at ``anneal_frames`` when that is set (kickstarting's schedule)."""
+        labels = self.teacher_labels
+        return labels.weight * (max(0.0, 1.0 - frames / labels.anneal_frames) if labels.anneal_frames else 1.0)
 
     def store(self, batch: TensorDictBase, demonstration: bool = False) -> None:
         """Add a collector batch to the replay buffer (``demonstration``: to the demonstrations' buffer) as
@@ -237,9 +243,11 @@ class Learner:
             return self.buffer.sample(), 0
         return torch.cat([self.buffer.sample(), self.demos.sample(self.demo_share)]), self.demo_share
 
-    def update(self, steps: int, demonstrations_only: bool = False) -> dict[str, float]:
+    def update(self, steps: int, demonstrations_only: bool = False, frames: int = 0) -> dict[str, float]:
         """``steps`` optimiser steps on replayed batches (``demonstrations_only``: DQfD's pre-training), each
-        followed by the target update; the last step's losses (and agreement with the demonstrations)."""
+        followed by the target update, after ``frames`` collected frames; the last step's losses (and agreement
+        with the demonstrations and the teacher's labels)."""
+        teacher_weight = self.teacher_weight(frames) if self.teacher is not None else 0.0
         for _ in range(steps):
             batch, n_demo = self.sample(demonstrations_only)
             batch = unpack_images(batch) if self.compact else batch
@@ -249,9 +257,9 @@ class Learner:
                 margin = self.margin(batch[-n_demo:])
                 loss = loss + self.margin_weight * margin["loss_margin"]
                 logged |= {key: margin[key].item() for key in ("loss_margin", "demo_agreement")}
-            if self.teacher is not None:  # the teacher's action on every replayed state, the agent's own included
+            if teacher_weight:  # the teacher's action on every replayed state, the agent's own included
                 labelled = self.teacher(batch)
-                loss = loss + self.teacher_weight * labelled["loss_margin"]
+                loss = loss + teacher_weight * labelled["loss_margin"]
                 logged |= {"loss_teacher": labelled["loss_margin"].item(),
                            "teacher_agreement": labelled["demo_agreement"].item()}  # fmt: skip
             self.optimizer.zero_grad()
@@ -397,7 +405,7 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
     if len(learner.buffer) < t.learning_starts:
         return 0.0
     started = time.perf_counter()
-    logged = learner.update(t.updates_per_batch)
+    logged = learner.update(t.updates_per_batch, frames=state.frames)
     logger.log_scalar("train_loss", logged["loss"], step=state.frames)
     for key in ("demo_agreement", "teacher_agreement"):  # the greedy action's agreement with the demonstrations'
         if key in logged:  # actions and with the teacher's labels on the replayed states

@@ -161,10 +161,30 @@ def test_teacher_labels_reach_the_replay_and_the_loss_and_their_agreement_is_log
     assert set(logged) == {"loss", "loss_teacher", "teacher_agreement"} and logged["loss_teacher"] >= 0
 
 
+def test_annealed_teacher_labels_fall_linearly_to_zero_and_then_leave_the_loss(compose_config):
+    labels = ["train.teacher_labels.weight=2.0", "train.teacher_labels.anneal_frames=1000"]
+    cfg = compose_config("train_dqn", [*TINY, *labels])
+    check_config(cfg, validate)
+    learner = Learner(cfg)
+    assert [learner.teacher_weight(f) for f in (0, 250, 1000, 5000)] == [2.0, 1.5, 0.0, 0.0]
+    env = make_training_env(dict(cfg.env), teacher_labels=True, seed=0)
+    rollout = env.rollout(32, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
+    learner.store(rollout.unsqueeze(0))
+    assert "loss_teacher" in learner.update(1, frames=999) and set(learner.update(1, frames=1000)) == {"loss"}
+    card = "\n".join(describe_training({"config": OmegaConf.to_container(cfg), "frames": 0, "updates": 0,
+                                         "wall_time_s": 0.0}))  # fmt: skip
+    assert "large margin 0.8 x 2, falling linearly to 0 at 1000 frames" in card
+
+
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
         (["train.teacher_labels.weight=-1"], r"train\.teacher_labels\.weight must be >= 0 \(0: off\)"),
+        (
+            ["train.teacher_labels.anneal_frames=-5"],
+            r"train\.teacher_labels\.anneal_frames must be >= 0 \(0: a constant weight\)",
+        ),
         (
             ["train.teacher_labels.weight=1", "train.teacher_labels.margin=0"],
             r"train\.teacher_labels\.margin must be positive",

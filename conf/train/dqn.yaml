@@ -58,5 +58,6 @@ demos:                       # DQfD (Hester et al. 2018): a scripted teacher's d
 teacher_labels:              # DAgger-style labels: the geodesic teacher's action in every state the agent visits
   weight: 0.0                # > 0: this x the large-margin loss toward that action, on every replayed transition
   margin: 0.8                # the teacher's action must beat every other by this
+  anneal_frames: 0           # > 0: the weight falls linearly to 0 at this many frames (kickstarting); 0: constant
 logger: csv                  # csv | tensorboard
 torch_threads: 1             # per process; 2 CPUs are shared with the collector workers
