@@ -50,6 +50,8 @@ def rect_corners(cx: float, cy: float, hx: float, hy: float, yaw: float) -> np.n
 
 def rects_overlap(a: np.ndarray, b: np.ndarray) -> bool:
     """Whether two oriented rectangles ``(cx, cy, hx, hy, yaw)`` overlap (separating-axis test)."""
+    if math.hypot(a[0] - b[0], a[1] - b[1]) >= math.hypot(a[2], a[3]) + math.hypot(b[2], b[3]):
+        return False  # their circumcircles are apart: most pairs end here
     corners_a, corners_b = rect_corners(*a), rect_corners(*b)
     for yaw in (a[4], b[4]):
         for axis in (np.array([np.cos(yaw), np.sin(yaw)]), np.array([-np.sin(yaw), np.cos(yaw)])):

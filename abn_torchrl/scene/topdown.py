@@ -2,7 +2,7 @@
 
 matplotlib is imported by the functions that draw, not with the module: every collector worker imports
 this module (through :mod:`abn_torchrl.scene`), and matplotlib would add about 0.5 s to each start
-(``benchmarks/import_time.py``).
+(``benchmarks/process_start.py``).
 """
 
 from __future__ import annotations
