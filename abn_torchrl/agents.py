@@ -43,7 +43,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 # Options added after checkpoints were written, with the values that keep the behaviour those checkpoints had
 # (``train.save_replay`` changes no behaviour: the default, so that a resumed old run saves its buffer from then on).
 ADDED_OPTIONS = {
-    "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "stall_meter": 0},
+    "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0},
     "model": {"dueling": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True,

@@ -526,6 +526,7 @@ class EnvSchema:
     subgoal_track_radius: float = MISSING
     obstacle_memory: int = MISSING
     obstacle_memory_range: float = MISSING
+    obstacle_memory_map: bool = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.envs.factory import split_env_config

@@ -62,6 +62,8 @@ class HomeNavConfig:
     ``obstacle_memory``: if positive, the output also holds ``obstacle_scan``, this many bearing bins of
     what the camera's earlier views of the episode hit within ``obstacle_memory_range`` m
     (:class:`~abn_torchrl.envs.obstacle_memory.ObstacleMemory`); 0 (the default) turns it off.
+    ``obstacle_memory_map``: the memory starts each episode with the planner's map (walls and mapped
+    furniture), so the camera adds only what the map lacks; a blind agent's memory is the map alone.
     """
 
     layout: tuple[str, ...] = ("living_room",)
@@ -93,6 +95,7 @@ class HomeNavConfig:
     subgoal_track_radius: float = 0.0
     obstacle_memory: int = 0
     obstacle_memory_range: float = 2.0
+    obstacle_memory_map: bool = False
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
@@ -129,8 +132,13 @@ class HomeNavConfig:
         bins = self.obstacle_memory
         if isinstance(bins, bool) or not isinstance(bins, int) or bins < 0:
             raise ValueError(f"obstacle_memory must be a number of bearing bins >= 0 (0: off), got {bins!r}")
-        if bins and not self.sensors:
-            raise ValueError("obstacle_memory: the memory holds what the camera saw, so it needs a camera (not blind)")
+        if not isinstance(self.obstacle_memory_map, bool):
+            raise ValueError(f"obstacle_memory_map must be true or false, got {self.obstacle_memory_map!r}")
+        if self.obstacle_memory_map and not bins:
+            raise ValueError("obstacle_memory_map: the map goes into the obstacle memory: set obstacle_memory > 0")
+        if bins and not (self.sensors or self.obstacle_memory_map):
+            raise ValueError("obstacle_memory: the memory holds what the camera saw, so it needs a camera (not blind) "
+                             "or the map (obstacle_memory_map=true)")  # fmt: skip
         if not (_is_number(self.obstacle_memory_range) and self.obstacle_memory_range > 0):
             raise ValueError(f"obstacle_memory_range must be positive, got {self.obstacle_memory_range!r}")
         if not isinstance(self.plan_on_nominal_layout, bool):
@@ -292,6 +300,8 @@ class HomeNavCore:
             self._geodesic = GeodesicDistance.from_clearance(values, home.xs, home.ys, cfg.robot_radius)
         if self.memory is not None:
             self.memory.reset(self._world.layout.size)
+            if cfg.obstacle_memory_map:  # the map the path was planned on, as the robot believes it
+                self.memory.add_map(plan_world.clearance_map)
         self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)
@@ -370,7 +380,8 @@ class HomeNavCore:
         out = self.renderer.render(tuple(self._pose), self.config.sensors, self._noise_rng)
         if self.memory is not None:  # the earlier views only: the current one is in the image
             out["obstacle_scan"] = self.memory.scan(tuple(self._pose))
-            self.memory.add(self.renderer.world_points())
+            if self.config.sensors:  # a blind agent's memory holds the map alone
+                self.memory.add(self.renderer.world_points())
         goal_distance = math.dist(self._pose[:2], self.episode.goal)
         values = np.array([*self.subgoal(), *self._pose, goal_distance, reward], dtype=np.float32)
         flags = np.array([collision, success, terminated, truncated, terminated or truncated])

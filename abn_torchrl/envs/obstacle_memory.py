@@ -3,8 +3,12 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from abn_torchrl.scene.geometry import ClearanceMap
 
 
 class ObstacleMemory:
@@ -39,6 +43,13 @@ class ObstacleMemory:
     def reset(self, size_xy: tuple[float, float]) -> None:
         """Forget everything: a new episode in a home of ``size_xy`` metres."""
         self.grid = np.zeros([math.ceil(side / self.cell_m) + 1 for side in size_xy], dtype=bool)
+
+    def add_map(self, clearance: ClearanceMap) -> None:
+        """Remember every cell whose centre lies within half a cell of the map's footprints (walls and mapped
+        furniture): what the robot knows of its home before it looks."""
+        cells = np.stack(np.meshgrid(*map(np.arange, self.grid.shape), indexing="ij"), axis=-1).reshape(-1, 2)
+        near = clearance.clearance_at_points((cells + 0.5) * self.cell_m) < self.cell_m / 2
+        self.grid |= near.reshape(self.grid.shape)
 
     def add(self, points: np.ndarray) -> None:
         """Remember the obstacle points among world-frame ``points`` (N, 3)."""

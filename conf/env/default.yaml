@@ -58,3 +58,5 @@ subgoal_track_radius: 0.0    # > 0: a sub-goal also counts as passed once the ro
 obstacle_memory: 0           # > 0: this many bearing bins of what the camera's earlier views hit (a remembered range scan,
                              # docs/env.md "Obstacle memory") join the sub-goal vector; 0: off (the paper's agent)
 obstacle_memory_range: 2.0   # metres: the farthest remembered obstacle that counts
+obstacle_memory_map: false   # true: the memory starts each episode with the planner's map (walls, mapped furniture), so
+                             # the camera adds only the clutter; with env.input=blind the memory is the map alone

@@ -14,6 +14,7 @@ from abn_torchrl.envs import make_env
 from abn_torchrl.envs.counterfactual import counterfactual_observation
 from abn_torchrl.envs.gym_env import HomeNavGymEnv
 from abn_torchrl.envs.obstacle_memory import ObstacleMemory
+from abn_torchrl.scene.geometry import ClearanceMap, Footprints
 
 CFG = {"input": "semantic", "layout": ["living_room", "living_dining"], "image_size": 32, "camera_fov_deg": 120,
        "planner_iterations": 300, "obstacle_memory": 16}  # fmt: skip
@@ -44,6 +45,19 @@ def test_the_floor_what_is_above_the_robot_and_what_is_out_of_range_are_not_obst
     assert not memory.scan((2.0, 2.0, 0.0)).any()
 
 
+def test_the_map_marks_the_cells_its_footprints_reach_and_no_others():
+    box = Footprints(rects=np.array([[3.0, 2.0, 0.5, 0.25, 0.0]]), circles=np.zeros((0, 3)))  # x 2.5-3.5, y 1.75-2.25
+    memory = ObstacleMemory(bins=8, range_m=2.0, cell_m=0.05)
+    memory.reset((5.0, 4.0))
+    memory.add_map(ClearanceMap(box, (-0.1, 5.1, -0.1, 4.1)))
+    xs, ys = np.nonzero(memory.grid)
+    extent = np.array([xs.min(), xs.max() + 1, ys.min(), ys.max() + 1]) * 0.05  # the marked cells' outline (m)
+    np.testing.assert_allclose(extent, [2.5, 3.5, 1.75, 2.25], atol=0.05)
+    assert memory.grid.sum() == pytest.approx(20 * 10, rel=0.25)  # the box's 20 x 10 cells, give or take its rim
+    ahead = memory.scan((2.0, 2.0, 0.0))  # the box's near side 0.5 m ahead: nearness 1 - 0.5 / 2
+    assert ahead[4] == pytest.approx(0.75, abs=0.03) and ahead[[0, 1, 2, 5, 6, 7]].max() == 0.0
+
+
 def test_bad_memory_sizes_are_errors():
     for bad in (0, -1, 2.5):
         with pytest.raises(ValueError, match="bins"):
@@ -68,6 +82,25 @@ def test_after_a_full_turn_the_scan_remembers_the_nearest_obstacle_and_never_the
         assert remembered == pytest.approx(clearance, abs=0.1)
 
 
+@pytest.mark.parametrize("sensors", ["semantic", "blind"])
+def test_with_the_map_the_first_scan_holds_the_planners_map_and_the_camera_adds_the_clutter(sensors):
+    env = make_env(CFG | {"input": sensors, "obstacle_memory_map": True}, seed=0)
+    core = env.base_env.core
+    for _ in range(3):
+        td = env.reset()
+        home, world = core.episode.home, core.episode.world
+        x, y, _ = core.pose
+        to_map = float(home.clearance(np.array([[x, y]]))[0])
+        first = RANGE_M * (1 - float(td["obstacle_scan"].max()))
+        assert first == pytest.approx(min(to_map, RANGE_M), abs=0.1)  # the map, before any view
+        for _ in range(16):  # a full turn: every bearing in view
+            td = env.step(td.set("action", torch.tensor(1)))["next"]
+        to_anything = float(world.clearance(np.array([[x, y]]))[0])  # clutter included
+        remembered = RANGE_M * (1 - float(td["obstacle_scan"].max()))
+        expected = to_anything if sensors == "semantic" else to_map  # blind: the map alone, never the clutter
+        assert remembered == pytest.approx(min(expected, RANGE_M), abs=0.1)
+
+
 def test_a_counterfactual_render_keeps_the_memory_of_the_earlier_views():
     env = make_env(CFG, seed=3)
     td = env.rollout(6, policy=lambda td: td.set("action", torch.tensor(2)), break_when_any_done=False)[-1]["next"]
@@ -85,5 +118,9 @@ def test_the_gym_env_has_the_scan_and_bad_values_are_config_errors():
     for key, bad in (("obstacle_memory", -1), ("obstacle_memory", True), ("obstacle_memory_range", 0)):
         with pytest.raises(ConfigError, match=f"env.{key}"):
             make_env(CFG | {key: bad}, seed=0)
-    with pytest.raises(ConfigError, match="needs a camera"):
+    with pytest.raises(ConfigError, match=r"needs a camera \(not blind\) or the map"):
         make_env(CFG | {"input": "blind"}, seed=0)
+    with pytest.raises(ConfigError, match=r"env\.obstacle_memory_map: .* set obstacle_memory > 0"):
+        make_env(CFG | {"obstacle_memory": 0, "obstacle_memory_map": True}, seed=0)
+    with pytest.raises(ConfigError, match="env.obstacle_memory_map must be true or false"):
+        make_env(CFG | {"obstacle_memory_map": "yes"}, seed=0)
