@@ -47,7 +47,8 @@ from abn_torchrl.scene import save_topdown
 from abn_torchrl.scene.layout import resolve_scene_path
 
 INPUT_NAMES = {"rgb": "RGB", "depth": "Depth", "semantic": "Semantic Segmentation", "blind": "Blind (no camera)",
-               "entity_ids": "Entity ids (perfect detector)"}  # fmt: skip
+               "entity_ids": "Entity ids (perfect detector)",
+               "points": "3-D points, noise-free (no detector)"}  # fmt: skip
 # what the network was trained to read: an evaluation may not change these
 NETWORK_INPUT_KEYS = ("input", "image_size", "semantic_encoding", "max_depth", "subgoal_max_distance")
 RUN_CHECKPOINTS = ("dqn", "best")  # the file names train_dqn writes in a run folder
@@ -194,7 +195,9 @@ def evaluate_baseline(
     ``follower``, the sub-goal follower (the paper's map alone, blind); ``oracle``, which plans on the true
     map, clutter included (a privileged upper bound for the action set); ``replanner`` and ``geodesic``,
     which know the map plus the clutter items seen in the camera's entity ids (a classical navigation stack
-    with a perfect detector: RRT* again at each sighting, or the shortest way from any pose)."""
+    with a perfect detector: RRT* again at each sighting, or the shortest way from any pose); ``occupancy``,
+    which knows the map plus the cells its camera's 3-D points hit (RRT* again when the path ahead is
+    blocked; no detector)."""
     blind = OmegaConf.merge(env, {"input": "blind", "extra_sensors": []})
     env_cfg = column_env(blind, column, homes, real_proxy["env"] if real_proxy else None)
     result = evaluate_policy(name, name, env_cfg, column, trials, seed, plots_per_layout, run_dir)

@@ -12,7 +12,9 @@ defaults:
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
 baselines: [follower, oracle]  # scripted rows without a checkpoint: follower = the sub-goal follower (the paper's map
                                # alone, blind); oracle = plans on the true map, clutter included (upper bound);
-                               # replanner = plans on the map plus the clutter its camera has seen (a classical stack)
+                               # replanner = plans on the map plus the clutter its camera has seen (a classical stack
+                               # with a perfect detector); geodesic = the shortest way on that map from any pose;
+                               # occupancy = plans on the map plus what its camera's 3-D points hit (no detector)
 columns: [seen, unseen, real]  # seen / unseen homes in the sim look; real: the real proxy in the seen homes
 env_overrides: {}            # env keys set over every checkpoint's own env config and the baselines' (e.g.
                              # +env_overrides.max_steps=500); the keys the network reads, and the look, are refused

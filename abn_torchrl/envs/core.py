@@ -300,8 +300,8 @@ class HomeNavCore:
             self._geodesic = GeodesicDistance.from_clearance(values, home.xs, home.ys, cfg.robot_radius)
         if self.memory is not None:
             self.memory.reset(self._world.layout.size)
-            if cfg.obstacle_memory_map:  # the map the path was planned on, as the robot believes it
-                self.memory.add_map(plan_world.clearance_map)
+            if cfg.obstacle_memory_map:
+                self.memory.add_map(self.episode.map.clearance_map)
         self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)

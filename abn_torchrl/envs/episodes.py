@@ -52,7 +52,9 @@ class Episode:
     ``world`` is where the robot drives and what it sees, clutter included; the path was planned
     on the map without the clutter. ``subgoal_reach`` (M,): per sub-goal, how far from it the
     nearest point is where the robot fits (0 unless clutter covers it). ``home`` is ``world`` without
-    the clutter (the sampler's world, whose clearance grid is cached per home; the sampler always sets it)."""
+    the clutter (the sampler's world, whose clearance grid is cached per home; the sampler always sets it).
+    ``map`` is the world the path was planned on, what the robot believes: ``home`` unless the episode's
+    furniture was shifted away from a nominal layout that the robot plans on (the real proxy)."""
 
     world: World
     start: tuple[float, float, float]
@@ -61,6 +63,7 @@ class Episode:
     subgoals: np.ndarray
     subgoal_reach: np.ndarray | None = None
     home: World | None = None
+    map: World | None = None
 
 
 @dataclass(frozen=True)
@@ -120,7 +123,7 @@ class EpisodeSampler:
                 reach = self.clutter.subgoal_reach(world.clearance_map, items, subgoals)
                 cluttered = world.with_clutter(items)
             start, goal = tuple(map(float, start)), tuple(map(float, goal))
-            return Episode(cluttered, start, goal, path, subgoals, reach, home=world)
+            return Episode(cluttered, start, goal, path, subgoals, reach, home=world, map=plan_world)
         raise EpisodeError(
             f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "
             f"(robot radius {self.robot_radius} m + margin {self.planning_margin} m); last errors: {failures[-3:]}"

@@ -1,6 +1,7 @@
 """Scripted drivers: the sub-goal follower (blind; the paper's map alone), the oracle (privileged: it
-plans on the true map, clutter included), and two that know the map plus the clutter their camera has
-seen: the replanner (RRT* again at each sighting) and the geodesic teacher (an action for any pose)."""
+plans on the true map, clutter included), two that know the map plus the clutter items their camera has
+seen: the replanner (RRT* again at each sighting) and the geodesic teacher (an action for any pose), and
+the occupancy replanner, which has no detector: it adds to the map what its camera's geometry hit."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 import torch
+from scipy.ndimage import distance_transform_edt
 from tensordict import TensorDictBase
 from torchrl.envs import EnvBase
 
@@ -20,8 +22,10 @@ from abn_torchrl.envs.geodesic import GeodesicDistance
 from abn_torchrl.planning import PathNotFound, plan_path
 from abn_torchrl.scene.geometry import ClearanceMap
 
-# The scripted rows of Table I and what each reads besides the map: nothing, or the camera's entity ids
-BASELINE_INPUTS = {"follower": "blind", "oracle": "blind", "replanner": "entity_ids", "geodesic": "entity_ids"}
+# The scripted rows of Table I and what each reads besides the map: nothing, the camera's entity ids, or the
+# 3-D points of its pixels (noise-free depth geometry)
+BASELINE_INPUTS = {"follower": "blind", "oracle": "blind", "replanner": "entity_ids", "geodesic": "entity_ids",
+                   "occupancy": "points"}  # fmt: skip
 BASELINES = tuple(BASELINE_INPUTS)
 ORACLE_MARGINS_M = (0.15, 0.1, 0.06)  # clearance beyond the robot radius, widest first
 
@@ -136,10 +140,10 @@ class SeenClutter:
         return bool(sighted)
 
     def clearance_map(self, core: HomeNavCore) -> ClearanceMap:
-        """The clearance grid of the episode's home with the seen items added (kept until one more is seen)."""
+        """The clearance grid of the episode's map with the seen items added (kept until one more is seen)."""
         if self._grid is None:
             episode = core.episode
-            home = episode.home.clearance_map
+            home = episode.map.clearance_map
             items = [episode.world.layout.clutter[i] for i in sorted(self.items)]
             self._grid = home.with_values(core.sampler.clutter.true_clearance(home, items)) if items else home
         return self._grid
@@ -169,6 +173,94 @@ class Replanner(_WaypointDriver):
             return None
         grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
         return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
+
+
+class SeenOccupancy:
+    """What the camera's geometry has shown this episode that the map lacks: the world points of each
+    view's pixels within ``sight_m`` of the robot and between ``min_height`` and the robot's height (what
+    :class:`~abn_torchrl.envs.obstacle_memory.ObstacleMemory` keeps), marked on the clearance grid of the
+    episode's map where that has no obstacle within ``mapped_m``. No detector and no entity ids: furniture
+    that stands elsewhere than the map says counts too. The clearance grid is the map's, with the distance
+    to the nearest marked cell where that is smaller (a depth camera's occupancy map on top of the known map)."""
+
+    def __init__(self, sight_m: float = 3.0, min_height: float = 0.03, mapped_m: float = 0.05) -> None:
+        self.sight_m, self.min_height, self.mapped_m = sight_m, min_height, mapped_m
+        self.occupied: np.ndarray | None = None
+        self._grid: ClearanceMap | None = None
+
+    def reset(self) -> None:
+        """A new episode: nothing seen."""
+        self.occupied, self._grid = None, None
+
+    def look(self, core: HomeNavCore) -> bool:
+        """Mark the unmapped cells the current view hits; whether one was new."""
+        home = core.episode.map.clearance_map
+        if self.occupied is None:
+            self.occupied = np.zeros(home.values.shape, dtype=bool)
+        core.renderer.entity_view(core.pose)  # the picture world_points reads (the kept one if already taken)
+        points = core.renderer.world_points()
+        x, y, _ = core.pose
+        near = np.hypot(points[:, 0] - x, points[:, 1] - y) < self.sight_m
+        solid = (points[:, 2] > self.min_height) & (points[:, 2] < core.config.robot_height)
+        hits = points[near & solid, :2]
+        cols = np.floor((hits[:, 0] - home.bounds[0]) / home.resolution).astype(np.int64)
+        rows = np.floor((hits[:, 1] - home.bounds[2]) / home.resolution).astype(np.int64)
+        inside = (rows >= 0) & (rows < home.values.shape[0]) & (cols >= 0) & (cols < home.values.shape[1])
+        rows, cols = rows[inside], cols[inside]
+        unmapped = home.values[rows, cols] > self.mapped_m
+        new = ~self.occupied[rows[unmapped], cols[unmapped]]
+        if not new.any():
+            return False
+        self.occupied[rows[unmapped], cols[unmapped]] = True
+        self._grid = None
+        return True
+
+    def clearance_map(self, core: HomeNavCore) -> ClearanceMap:
+        """The map's clearance grid with the marked cells added (kept until another is marked)."""
+        home = core.episode.map.clearance_map
+        if self._grid is None:
+            if self.occupied is None or not self.occupied.any():
+                self._grid = home
+            else:
+                seen = distance_transform_edt(~self.occupied, sampling=home.resolution)
+                self._grid = home.with_values(np.minimum(home.values, seen))
+        return self._grid
+
+
+class OccupancyReplanner(_WaypointDriver):
+    """A classical navigation stack without a detector: it plans on the map plus the cells its camera's
+    geometry hit where the map has nothing (:class:`SeenOccupancy`), and plans again from where it stands
+    when the path ahead passes within the robot's radius of a cell it has just marked. What a robot with a
+    noise-free depth camera, a map and exact odometry does with RRT*. Reads ``"pose"``; renders the
+    geometry once per step."""
+
+    def __init__(self, env: EnvBase, tolerance_deg: float, sight_m: float = 3.0) -> None:
+        super().__init__(env, tolerance_deg)
+        self._seen = SeenOccupancy(sight_m)
+
+    @property
+    def occupied(self) -> np.ndarray | None:
+        """The cells of the map's clearance grid marked this episode (rows y, columns x), None before a view."""
+        return self._seen.occupied
+
+    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
+        core = self.nav.core
+        if new_episode:
+            self._seen.reset()
+        if not (self._seen.look(core) or new_episode):
+            return None
+        grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
+        if not new_episode and self._waypoints is not None and self._clear_ahead(grid, radius):
+            return None
+        return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
+
+    def _clear_ahead(self, grid: ClearanceMap, radius: float) -> bool:
+        """Whether the rest of the current path (from the robot) keeps ``radius`` from everything on ``grid``,
+        checked every grid cell along it."""
+        ahead = np.vstack([self.nav.core.pose[:2], self._waypoints[self._target :]])
+        along = np.vstack([np.linspace(a, b, math.ceil(math.dist(a, b) / grid.resolution) + 1)
+                           for a, b in zip(ahead[:-1], ahead[1:], strict=True)])  # fmt: skip
+        return bool(grid.clearance_at_points(along).min() >= radius)
 
 
 class GeodesicTeacher:
@@ -238,6 +330,8 @@ def baseline_policy(name: str, env: EnvBase):
         return Replanner(env, tolerance)
     if name == "geodesic":
         return GeodesicTeacher(env)
+    if name == "occupancy":
+        return OccupancyReplanner(env, tolerance)
     raise ValueError(f"unknown baseline {name!r}; choose one of {list(BASELINES)}")
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from abn_torchrl.envs import GeodesicTeacher, HomeNavEnv, OracleFollower, Replanner, follow_episode
+from abn_torchrl.envs import GeodesicTeacher, HomeNavEnv, OccupancyReplanner, OracleFollower, Replanner, follow_episode
 from abn_torchrl.envs.clutter import ClutterConfig, densify
 from abn_torchrl.envs.evaluation import rollout_episode
 from abn_torchrl.envs.follower import true_map_path
@@ -127,6 +127,27 @@ def test_the_replanner_drives_round_the_clutter_it_sees_and_into_the_clutter_it_
         assert replanner.seen, f"seed {seed}: reached the goal without seeing the blocking item"
         rollout = rollout_episode(env, blindfolded, seed)
         assert not replanner.seen and env.core.collided_with_clutter, f"seed {seed}"
+
+
+def test_the_occupancy_replanner_marks_only_the_clutter_drives_round_it_and_is_lost_without_its_views():
+    env = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, camera_fov_deg=120, **SMALL)
+    replanner = OccupancyReplanner(env, env.config.turn_deg / 2)
+
+    def blindfolded(tensordict):  # the same driver, its views rendered without the clutter
+        with env.core.renderer.clutter_hidden():
+            return replanner(tensordict)
+
+    for seed in range(4):
+        rollout = rollout_episode(env, replanner, seed)
+        assert rollout["next", "success"][-1].item() and not rollout["next", "collision"].any(), f"seed {seed}"
+        grid = env.episode.map.clearance_map
+        rows, cols = np.nonzero(replanner.occupied)
+        assert len(rows), f"seed {seed}: reached the goal without marking the blocking item"
+        cells = np.stack([grid.xs[cols], grid.ys[rows]], axis=1)
+        clutter = items_footprints(env.episode.world.layout.clutter, env.config.robot_height)
+        assert clutter.clearance(cells).max() < 0.05, f"seed {seed}: a cell away from the clutter"  # no false hits
+        rollout = rollout_episode(env, blindfolded, seed)
+        assert not replanner.occupied.any() and env.core.collided_with_clutter, f"seed {seed}"
 
 
 def test_the_geodesic_teacher_reaches_the_goal_from_the_start_and_from_wherever_random_driving_left_it():
