@@ -250,8 +250,8 @@ class OccupancyReplanner(_WaypointDriver):
         if not (self._seen.look(core) or new_episode):
             return None
         grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
-        if not new_episode and self._waypoints is not None and self._clear_ahead(grid, radius):
-            return None
+        if not new_episode and self._waypoints is not None and self._clear_ahead(grid, radius + ORACLE_MARGINS_M[-1]):
+            return None  # what it has just seen leaves the path ahead the oracle's narrowest margin
         return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
 
     def _clear_ahead(self, grid: ClearanceMap, radius: float) -> bool:
