@@ -149,12 +149,34 @@ class SeenClutter:
         return self._grid
 
 
-class Replanner(_WaypointDriver):
+class _SightingReplanner(_WaypointDriver):
+    """Plans on the map plus what ``self._seen`` (:class:`SeenClutter` or :class:`SeenOccupancy`) holds, at the
+    episode's start and again from where it stands after a new sighting, unless :meth:`_keeps_path`; first
+    with the oracle's margins, then with the robot's bare radius (it may stand close to what it has just seen)."""
+
+    _seen: SeenClutter | SeenOccupancy
+
+    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
+        core = self.nav.core
+        if new_episode:
+            self._seen.reset()
+        if not (self._seen.look(core) or new_episode):
+            return None
+        grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
+        if not new_episode and self._waypoints is not None and self._keeps_path(grid, radius):
+            return None
+        return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
+
+    def _keeps_path(self, grid: ClearanceMap, radius: float) -> bool:
+        """Whether the current path stands after a sighting (by default never: it plans again)."""
+        return False
+
+
+class Replanner(_SightingReplanner):
     """A classical navigation stack with a perfect detector: it plans on the map plus the clutter items
     its camera has seen this episode (:class:`SeenClutter`), and plans again from where it stands whenever
     it sees another. It knows no more than a camera agent could have seen, so it is a teacher an agent with
-    a memory can imitate. Re-planning first tries the oracle's margins, then the robot's bare radius (it
-    may stand close to what it has just seen). Reads ``"pose"``; renders the entity ids once per step."""
+    a memory can imitate. Reads ``"pose"``; renders the entity ids once per step."""
 
     def __init__(self, env: EnvBase, tolerance_deg: float, sight_m: float = 3.0, min_pixels: int = 8) -> None:
         super().__init__(env, tolerance_deg)
@@ -164,15 +186,6 @@ class Replanner(_WaypointDriver):
     def seen(self) -> set[int]:
         """Indices (in ``episode.world.layout.clutter``) of the items seen this episode."""
         return self._seen.items
-
-    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
-        core = self.nav.core
-        if new_episode:
-            self._seen.reset()
-        if not (self._seen.look(core) or new_episode):
-            return None
-        grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
-        return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
 
 
 class SeenOccupancy:
@@ -227,7 +240,7 @@ class SeenOccupancy:
         return self._grid
 
 
-class OccupancyReplanner(_WaypointDriver):
+class OccupancyReplanner(_SightingReplanner):
     """A classical navigation stack without a detector: it plans on the map plus the cells its camera's
     geometry hit where the map has nothing (:class:`SeenOccupancy`), and plans again from where it stands
     when the path ahead passes within the robot's radius of a cell it has just marked. What a robot with a
@@ -243,24 +256,13 @@ class OccupancyReplanner(_WaypointDriver):
         """The cells of the map's clearance grid marked this episode (rows y, columns x), None before a view."""
         return self._seen.occupied
 
-    def _plan(self, episode: Episode, new_episode: bool) -> np.ndarray | None:
-        core = self.nav.core
-        if new_episode:
-            self._seen.reset()
-        if not (self._seen.look(core) or new_episode):
-            return None
-        grid, radius = self._seen.clearance_map(core), self.nav.config.robot_radius
-        if not new_episode and self._waypoints is not None and self._clear_ahead(grid, radius + ORACLE_MARGINS_M[-1]):
-            return None  # what it has just seen leaves the path ahead the oracle's narrowest margin
-        return clear_path(grid, grid.bounds, core.pose[:2], episode.goal, radius, (*ORACLE_MARGINS_M, 0.0))
-
-    def _clear_ahead(self, grid: ClearanceMap, radius: float) -> bool:
-        """Whether the rest of the current path (from the robot) keeps ``radius`` from everything on ``grid``,
-        checked every grid cell along it."""
+    def _keeps_path(self, grid: ClearanceMap, radius: float) -> bool:
+        """Whether the rest of the current path (from the robot) still keeps the oracle's narrowest margin
+        beyond ``radius`` from everything on ``grid``, checked every grid cell along it."""
         ahead = np.vstack([self.nav.core.pose[:2], self._waypoints[self._target :]])
         along = np.vstack([np.linspace(a, b, math.ceil(math.dist(a, b) / grid.resolution) + 1)
                            for a, b in zip(ahead[:-1], ahead[1:], strict=True)])  # fmt: skip
-        return bool(grid.clearance_at_points(along).min() >= radius)
+        return bool(grid.clearance_at_points(along).min() >= radius + ORACLE_MARGINS_M[-1])
 
 
 class GeodesicTeacher:
