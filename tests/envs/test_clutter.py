@@ -113,40 +113,44 @@ def test_the_oracle_plans_round_the_clutter_and_the_follower_does_not(cluttered)
         assert (clutter.clearance(densify(episode.path)) < cluttered.config.robot_radius).any()  # the map path hits it
 
 
-def test_the_replanner_drives_round_the_clutter_it_sees_and_into_the_clutter_it_cannot_see():
+def sighted_and_blindfolded(driver_class):
+    """A wide-camera cluttered env, ``driver_class``'s driver on it, and the same driver with its views
+    rendered without the clutter."""
     env = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, camera_fov_deg=120, **SMALL)
-    replanner = Replanner(env, env.config.turn_deg / 2)
+    driver = driver_class(env, env.config.turn_deg / 2)
 
-    def blindfolded(tensordict):  # the same driver, its views rendered without the clutter
+    def blindfolded(tensordict):
         with env.core.renderer.clutter_hidden():
-            return replanner(tensordict)
+            return driver(tensordict)
 
+    return env, driver, blindfolded
+
+
+def reaches_the_goal_without_a_collision(env, policy, seed: int) -> bool:
+    rollout = rollout_episode(env, policy, seed)
+    return bool(rollout["next", "success"][-1].item() and not rollout["next", "collision"].any())
+
+
+def test_the_replanner_drives_round_the_clutter_it_sees_and_into_the_clutter_it_cannot_see():
+    env, replanner, blindfolded = sighted_and_blindfolded(Replanner)
     for seed in range(4):
-        rollout = rollout_episode(env, replanner, seed)
-        assert rollout["next", "success"][-1].item() and not rollout["next", "collision"].any(), f"seed {seed}"
+        assert reaches_the_goal_without_a_collision(env, replanner, seed), f"seed {seed}"
         assert replanner.seen, f"seed {seed}: reached the goal without seeing the blocking item"
-        rollout = rollout_episode(env, blindfolded, seed)
+        rollout_episode(env, blindfolded, seed)
         assert not replanner.seen and env.core.collided_with_clutter, f"seed {seed}"
 
 
 def test_the_occupancy_replanner_marks_only_the_clutter_drives_round_it_and_is_lost_without_its_views():
-    env = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, camera_fov_deg=120, **SMALL)
-    replanner = OccupancyReplanner(env, env.config.turn_deg / 2)
-
-    def blindfolded(tensordict):  # the same driver, its views rendered without the clutter
-        with env.core.renderer.clutter_hidden():
-            return replanner(tensordict)
-
+    env, replanner, blindfolded = sighted_and_blindfolded(OccupancyReplanner)
     for seed in range(4):
-        rollout = rollout_episode(env, replanner, seed)
-        assert rollout["next", "success"][-1].item() and not rollout["next", "collision"].any(), f"seed {seed}"
+        assert reaches_the_goal_without_a_collision(env, replanner, seed), f"seed {seed}"
         grid = env.episode.map.clearance_map
         rows, cols = np.nonzero(replanner.occupied)
         assert len(rows), f"seed {seed}: reached the goal without marking the blocking item"
         cells = np.stack([grid.xs[cols], grid.ys[rows]], axis=1)
         clutter = items_footprints(env.episode.world.layout.clutter, env.config.robot_height)
         assert clutter.clearance(cells).max() < 0.05, f"seed {seed}: a cell away from the clutter"  # no false hits
-        rollout = rollout_episode(env, blindfolded, seed)
+        rollout_episode(env, blindfolded, seed)
         assert not replanner.occupied.any() and env.core.collided_with_clutter, f"seed {seed}"
 
 
