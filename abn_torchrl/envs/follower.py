@@ -215,10 +215,7 @@ class SeenOccupancy:
         x, y, _ = core.pose
         near = np.hypot(points[:, 0] - x, points[:, 1] - y) < self.sight_m
         solid = (points[:, 2] > self.min_height) & (points[:, 2] < core.config.robot_height)
-        hits = points[near & solid, :2]
-        cols = np.floor((hits[:, 0] - home.bounds[0]) / home.resolution).astype(np.int64)
-        rows = np.floor((hits[:, 1] - home.bounds[2]) / home.resolution).astype(np.int64)
-        inside = (rows >= 0) & (rows < home.values.shape[0]) & (cols >= 0) & (cols < home.values.shape[1])
+        rows, cols, inside = home.cells(points[near & solid, :2])
         rows, cols = rows[inside], cols[inside]
         unmapped = home.values[rows, cols] > self.mapped_m
         new = ~self.occupied[rows[unmapped], cols[unmapped]]
@@ -243,7 +240,8 @@ class SeenOccupancy:
 class OccupancyReplanner(_SightingReplanner):
     """A classical navigation stack without a detector: it plans on the map plus the cells its camera's
     geometry hit where the map has nothing (:class:`SeenOccupancy`), and plans again from where it stands
-    when the path ahead passes within the robot's radius of a cell it has just marked. What a robot with a
+    when a newly marked cell leaves the path ahead less than the oracle's narrowest margin (6 cm) beyond the
+    robot's radius. What a robot with a
     noise-free depth camera, a map and exact odometry does with RRT*. Reads ``"pose"``; renders the
     geometry once per step."""
 

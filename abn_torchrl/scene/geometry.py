@@ -94,13 +94,18 @@ class ClearanceMap:
         grid.values = values
         return grid
 
-    def clearance_at_points(self, points: np.ndarray) -> np.ndarray:
-        """:meth:`clearance_at` of each of ``points`` (N, 2) at once."""
+    def cells(self, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The grid cell (row, column) holding each of ``points`` (N, 2), and whether it lies on the grid."""
         points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         cols = np.floor((points[:, 0] - self.bounds[0]) / self.resolution).astype(np.int64)
         rows = np.floor((points[:, 1] - self.bounds[2]) / self.resolution).astype(np.int64)
         inside = (rows >= 0) & (rows < self.values.shape[0]) & (cols >= 0) & (cols < self.values.shape[1])
-        out = np.zeros(len(points))
+        return rows, cols, inside
+
+    def clearance_at_points(self, points: np.ndarray) -> np.ndarray:
+        """:meth:`clearance_at` of each of ``points`` (N, 2) at once."""
+        rows, cols, inside = self.cells(points)
+        out = np.zeros(len(rows))
         out[inside] = self.values[rows[inside], cols[inside]]
         return out
 
