@@ -51,6 +51,8 @@ def describe_training(state: dict) -> list[str]:
         anneal = f", falling linearly to 0 at {labels['anneal_frames']} frames" if labels.get("anneal_frames") else ""
         lines += [f"- the geodesic teacher's action on every replayed state, large margin {labels['margin']:g} x "
                   f"{labels['weight']:g}{anneal} (`train.teacher_labels`)"]  # fmt: skip
+    if not train.get("td_weight", 1.0):
+        lines += ["- no TD loss (`train.td_weight=0`): the teacher's labels alone trained it (pure DAgger)"]
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 

@@ -136,6 +136,7 @@ class TrainConfig:
     target_update_interval: int = MISSING
     soft_update_tau: float = MISSING
     grad_clip: float = MISSING
+    td_weight: float = MISSING
     eps_init: float = MISSING
     eps_end: float = MISSING
     eps_frames: int = MISSING
@@ -199,6 +200,14 @@ class TrainConfig:
         if self.teacher_labels.anneal_frames < 0:  # an int: the schema's type
             raise ValueError("train.teacher_labels.anneal_frames must be >= 0 (0: a constant weight), got "
                              f"{self.teacher_labels.anneal_frames!r}")  # fmt: skip
+        if require_number(self.td_weight, "train.td_weight") < 0:
+            raise ValueError(f"train.td_weight must be >= 0, got {self.td_weight!r}")
+        if not self.td_weight and not (self.teacher_labels.weight and not self.teacher_labels.anneal_frames):
+            raise ValueError("train.td_weight=0 trains on the teacher's labels alone: it needs a constant "
+                             "train.teacher_labels.weight > 0 (and train.teacher_labels.anneal_frames=0)")  # fmt: skip
+        if not self.td_weight and (self.prioritized_replay or self.demos.frames):
+            raise ValueError("train.td_weight=0 leaves no TD error to prioritise by and no TD loss on the "
+                             "demonstrations: set train.prioritized_replay=false and train.demos.frames=0")  # fmt: skip
 
     def _check_demos(self) -> None:
         from abn_torchrl.data.demonstrations import TEACHERS

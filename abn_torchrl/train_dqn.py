@@ -53,8 +53,12 @@ STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
 IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 with train.replay_images=uint8
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
-CURVES = ["train_episode_return", "train_success_rate", "train_collision_rate", "train_stall_end_rate", "train_loss",
-          "demo_agreement", "teacher_agreement", "epsilon", "eval_success_rate", "eval_spl"]  # fmt: skip
+CURVES = ["train_episode_return", "train_success_rate", "train_collision_rate", "train_stall_end_rate",
+          "train_loss", "teacher_loss", "demo_agreement", "teacher_agreement", "epsilon", "eval_success_rate",
+          "eval_spl"]  # fmt: skip
+# logged scalar: key of Learner.update's result
+SCALARS_OF_UPDATE = {"train_loss": "loss", "teacher_loss": "loss_teacher", "demo_agreement": "demo_agreement",
+                     "teacher_agreement": "teacher_agreement"}  # fmt: skip
 TEACHER_KEY = "teacher_action"  # the geodesic teacher's action, with train.teacher_labels
 # a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
 # RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
@@ -204,7 +208,7 @@ class Learner:
         self.buffer = TensorDictReplayBuffer(storage=storage, sampler=sampler,
                                              batch_size=t.batch_size - self.demo_share)  # fmt: skip
         self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
-        self.grad_clip = t.grad_clip
+        self.grad_clip, self.td_weight = t.grad_clip, t.td_weight
         self.compact = t.replay_images == "uint8"
         self.demos = None
         if t.demos.frames:
@@ -251,8 +255,10 @@ class Learner:
         for _ in range(steps):
             batch, n_demo = self.sample(demonstrations_only)
             batch = unpack_images(batch) if self.compact else batch
-            loss_td = self.loss(batch)
-            loss, logged = loss_td["loss"], {"loss": loss_td["loss"].item()}
+            loss, logged = torch.zeros(()), {}
+            if self.td_weight:  # 0: no TD loss, the labels alone train the network (pure DAgger)
+                loss_td = self.loss(batch)
+                loss, logged = self.td_weight * loss_td["loss"], {"loss": loss_td["loss"].item()}
             if n_demo:  # a second forward of the demonstrations: DQNLoss keeps its Q-values to itself
                 margin = self.margin(batch[-n_demo:])
                 loss = loss + self.margin_weight * margin["loss_margin"]
@@ -406,10 +412,11 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
         return 0.0
     started = time.perf_counter()
     logged = learner.update(t.updates_per_batch, frames=state.frames)
-    logger.log_scalar("train_loss", logged["loss"], step=state.frames)
-    for key in ("demo_agreement", "teacher_agreement"):  # the greedy action's agreement with the demonstrations'
-        if key in logged:  # actions and with the teacher's labels on the replayed states
-            logger.log_scalar(key, logged[key], step=state.frames)
+    # the TD loss (none with train.td_weight=0), the labels' loss and the greedy action's agreement with the
+    # demonstrations' actions and with the teacher's labels on the replayed states
+    for name, key in SCALARS_OF_UPDATE.items():
+        if key in logged:
+            logger.log_scalar(name, logged[key], step=state.frames)
     state.updates += t.updates_per_batch
     return time.perf_counter() - started
 

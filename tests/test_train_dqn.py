@@ -177,6 +177,44 @@ def test_annealed_teacher_labels_fall_linearly_to_zero_and_then_leave_the_loss(c
     assert "large margin 0.8 x 2, falling linearly to 0 at 1000 frames" in card
 
 
+def test_without_the_td_loss_the_labels_alone_make_the_greedy_action_the_teachers(compose_config):
+    dagger = ["train.teacher_labels.weight=1.0", "train.td_weight=0", "train.lr=3e-3"]
+    cfg = compose_config("train_dqn", [*TINY, *dagger])
+    check_config(cfg, validate)
+    learner = Learner(cfg)
+    env = make_training_env(dict(cfg.env), teacher_labels=True, seed=0)
+    rollout = env.rollout(32, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
+    learner.store(rollout.unsqueeze(0))
+    first = learner.update(1)
+    assert set(first) == {"loss_teacher", "teacher_agreement"}  # no TD loss computed
+    last = learner.update(150)
+    assert last["loss_teacher"] < first["loss_teacher"] and last["teacher_agreement"] >= 0.9
+    card = "\n".join(describe_training({"config": OmegaConf.to_container(cfg), "frames": 0, "updates": 0,
+                                         "wall_time_s": 0.0}))  # fmt: skip
+    assert "no TD loss (`train.td_weight=0`)" in card
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["train.td_weight=-1"], r"train\.td_weight must be >= 0"),
+        (["train.td_weight=0"], r"train\.td_weight=0 .* needs a constant train\.teacher_labels\.weight > 0"),
+        (
+            ["train.td_weight=0", "train.teacher_labels.weight=1", "train.teacher_labels.anneal_frames=10"],
+            r"train\.td_weight=0 .* needs a constant",
+        ),
+        (
+            ["train.td_weight=0", "train.teacher_labels.weight=1", "train.prioritized_replay=true"],
+            r"train\.td_weight=0 leaves no TD error",
+        ),
+    ],
+)
+def test_bad_td_weights_fail_fast_naming_the_key(compose_config, overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        check_config(compose_config("train_dqn", overrides), validate)
+
+
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [

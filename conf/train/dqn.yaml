@@ -59,5 +59,7 @@ teacher_labels:              # DAgger-style labels: the geodesic teacher's actio
   weight: 0.0                # > 0: this x the large-margin loss toward that action, on every replayed transition
   margin: 0.8                # the teacher's action must beat every other by this
   anneal_frames: 0           # > 0: the weight falls linearly to 0 at this many frames (kickstarting); 0: constant
+td_weight: 1.0               # of DQNLoss's TD loss; 0 with constant labels: the labels alone train the network (pure
+                             # DAgger, Ross et al. 2011), the imitation bound of what the agent's inputs can drive by
 logger: csv                  # csv | tensorboard
 torch_threads: 1             # per process; 2 CPUs are shared with the collector workers
