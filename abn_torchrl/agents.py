@@ -47,6 +47,7 @@ ADDED_OPTIONS = {
     "model": {"dueling": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True, "td_weight": 1.0,
+              "select_last": False,
               "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
                         "pretrain_updates": 0},
               "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0}},

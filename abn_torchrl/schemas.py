@@ -144,6 +144,7 @@ class TrainConfig:
     eval_episodes: int = MISSING
     select_top_k: int = MISSING
     select_episodes: int = MISSING
+    select_last: bool = MISSING
     checkpoint_every_frames: int = MISSING
     logger: str = MISSING
     torch_threads: int = MISSING

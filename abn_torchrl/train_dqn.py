@@ -66,7 +66,7 @@ TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
 SELECTION_SEED_OFFSET = 500_000  # the final selection's episodes: eval_seed + this + i, apart from the periodic ones
 RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "train.collector", "train.ray",
                   "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames",
-                  "train.select_episodes", "train.save_replay")  # fmt: skip
+                  "train.select_episodes", "train.select_last", "train.save_replay")  # fmt: skip
 
 
 def validate(cfg: DictConfig) -> None:
@@ -370,13 +370,20 @@ class PeriodicEvaluation:
         for dropped in ranked[self.cfg.train.select_top_k :]:
             Path(dropped["path"]).unlink(missing_ok=True)
 
-    def select(self, state: TrainState) -> None:
-        """Re-evaluate the kept candidates on ``select_episodes`` fresh episodes (``eval_seed + 500000 + i``) and
-        copy the best (success, then SPL) to ``best.pt``; ``state.selection`` records every candidate's scores."""
+    def select(self, learner: Learner, state: TrainState) -> None:
+        """Re-evaluate the kept candidates (with ``train.select_last`` also the final weights, whatever their
+        periodic score) on ``select_episodes`` fresh episodes (``eval_seed + 500000 + i``) and copy the best
+        (success, then SPL) to ``best.pt``; ``state.selection`` records every candidate's scores."""
         n = self.cfg.train.select_episodes
         seeds = [self.cfg.eval_seed + SELECTION_SEED_OFFSET + i for i in range(n)]
+        candidates = list(state.candidates)
+        if self.cfg.train.select_last and all(c["frames"] != state.frames for c in candidates):
+            final = {"frames": state.frames, "success_rate": state.eval["success_rate"], "spl": state.eval["spl"],
+                     "path": str(self.candidates_dir / f"frames_{state.frames:09d}.pt")}  # fmt: skip
+            save_run(Path(final["path"]), learner, state, self.cfg)
+            candidates.append(final)
         scored = []
-        for candidate in tqdm(state.candidates, desc=f"select best.pt on {n} episodes", unit="checkpoint"):
+        for candidate in tqdm(candidates, desc=f"select best.pt on {n} episodes", unit="checkpoint"):
             actor, _ = load_dqn(candidate["path"])
             with torch.no_grad():
                 metrics = summarize(run_trials(self.env, actor, seeds))
@@ -526,7 +533,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     if state.evaluated_at != state.frames:
         evaluate(learner, state)
     if t.select_top_k and state.candidates and state.selection.get("frames") != state.frames:
-        evaluate.select(state)
+        evaluate.select(learner, state)
     checkpoint_run(checkpoints, learner, state, cfg)
     plot_learning_curves(read_csv_scalars(run_dir / "logs"), run_dir / "learning_curves.png", CURVES,
                          title=f"DQN, input {cfg.env.input}")  # fmt: skip

@@ -562,7 +562,9 @@ def test_best_pt_is_the_top_candidate_reevaluated_on_fresh_episodes(compose_conf
     summary = train(cfg, tmp_path)
     candidates = sorted((tmp_path / "checkpoints" / "candidates").iterdir())
     selection = summary["selection"]
-    assert len(candidates) == len(selection["candidates"]) == 2  # 4 evaluations, the 2 best kept
+    # 4 evaluations, the 2 best kept, and the final weights (train.select_last) if they are not among them
+    assert len(candidates) == len(selection["candidates"]) in (2, 3)
+    assert summary["frames"] in [c["frames"] for c in selection["candidates"]]
     assert {c["path"] for c in selection["candidates"]} == {str(p) for p in candidates}
     assert all(c["reevaluated"]["trials"] == 2 for c in selection["candidates"])
     chosen = next(c for c in selection["candidates"] if c["frames"] == selection["chosen_frames"])

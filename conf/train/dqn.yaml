@@ -41,6 +41,8 @@ eval_every_frames: 25000
 eval_episodes: 10
 select_top_k: 0              # > 0: keep the k best periodically evaluated checkpoints and, at the end, re-evaluate them
 select_episodes: 50          # on this many fresh episodes: the best of them becomes best.pt (0: best.pt is the best periodic one)
+select_last: true            # the final weights join that re-evaluation whatever their periodic score (v34's last
+                             # checkpoint scored 38/50 held out, its best.pt 30/50)
 checkpoint_every_frames: 25000
 save_replay: true            # dump the replay buffer beside every dqn.pt (checkpoints/replay_buffer/), so a resume replays
                              # what the run had stored: 1.25 GB and ~2.5 s per dump for the clutter recipe's 50 000 (benchmarks/replay_checkpoint.py)
