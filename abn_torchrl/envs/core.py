@@ -301,7 +301,7 @@ class HomeNavCore:
         if self.memory is not None:
             self.memory.reset(self._world.layout.size)
             if cfg.obstacle_memory_map:
-                self.memory.add_map(self.episode.map.clearance_map)
+                self.memory.add_map(self.episode.map.clearance)
         self.collided_with_clutter = False
         self._steps = 0
         return self._output(collision=False, success=False)

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from collections.abc import Callable
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from abn_torchrl.scene.geometry import ClearanceMap
+# a map footprint marks the cells whose centres lie within this many cells of it: every cell it shares an edge
+# with (0.5), with room for rounding, and no cell that only meets it at a corner (0.71)
+MAP_TOUCH_CELLS = 0.6
 
 
 class ObstacleMemory:
@@ -44,11 +45,13 @@ class ObstacleMemory:
         """Forget everything: a new episode in a home of ``size_xy`` metres."""
         self.grid = np.zeros([math.ceil(side / self.cell_m) + 1 for side in size_xy], dtype=bool)
 
-    def add_map(self, clearance: ClearanceMap) -> None:
-        """Remember every cell whose centre lies within half a cell of the map's footprints (walls and mapped
-        furniture): what the robot knows of its home before it looks."""
+    def add_map(self, clearance: Callable[[np.ndarray], np.ndarray]) -> None:
+        """Remember every cell that a footprint of the map (walls and mapped furniture) touches: its centre lies
+        within 0.6 cells of one (``clearance`` gives the exact distance of points (N, 2) to the footprints, e.g.
+        ``World.clearance``). What the robot knows of its home before it looks; the room's own walls lie outside
+        the grid, so along them this marks the row of cells their inner faces border."""
         cells = np.stack(np.meshgrid(*map(np.arange, self.grid.shape), indexing="ij"), axis=-1).reshape(-1, 2)
-        near = clearance.clearance_at_points((cells + 0.5) * self.cell_m) < self.cell_m / 2
+        near = clearance((cells + 0.5) * self.cell_m) < MAP_TOUCH_CELLS * self.cell_m
         self.grid |= near.reshape(self.grid.shape)
 
     def add(self, points: np.ndarray) -> None:

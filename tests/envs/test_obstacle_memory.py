@@ -14,7 +14,7 @@ from abn_torchrl.envs import make_env
 from abn_torchrl.envs.counterfactual import counterfactual_observation
 from abn_torchrl.envs.gym_env import HomeNavGymEnv
 from abn_torchrl.envs.obstacle_memory import ObstacleMemory
-from abn_torchrl.scene.geometry import ClearanceMap, Footprints
+from abn_torchrl.scene.geometry import Footprints
 
 CFG = {"input": "semantic", "layout": ["living_room", "living_dining"], "image_size": 32, "camera_fov_deg": 120,
        "planner_iterations": 300, "obstacle_memory": 16}  # fmt: skip
@@ -45,17 +45,27 @@ def test_the_floor_what_is_above_the_robot_and_what_is_out_of_range_are_not_obst
     assert not memory.scan((2.0, 2.0, 0.0)).any()
 
 
-def test_the_map_marks_the_cells_its_footprints_reach_and_no_others():
+def test_the_map_marks_the_cells_its_footprints_touch_and_no_others():
     box = Footprints(rects=np.array([[3.0, 2.0, 0.5, 0.25, 0.0]]), circles=np.zeros((0, 3)))  # x 2.5-3.5, y 1.75-2.25
     memory = ObstacleMemory(bins=8, range_m=2.0, cell_m=0.05)
     memory.reset((5.0, 4.0))
-    memory.add_map(ClearanceMap(box, (-0.1, 5.1, -0.1, 4.1)))
+    memory.add_map(box.clearance)
     xs, ys = np.nonzero(memory.grid)
     extent = np.array([xs.min(), xs.max() + 1, ys.min(), ys.max() + 1]) * 0.05  # the marked cells' outline (m)
-    np.testing.assert_allclose(extent, [2.5, 3.5, 1.75, 2.25], atol=0.05)
-    assert memory.grid.sum() == pytest.approx(20 * 10, rel=0.25)  # the box's 20 x 10 cells, give or take its rim
+    np.testing.assert_allclose(extent, [2.45, 3.55, 1.70, 2.30])  # the box's edges lie on cell borders
+    assert memory.grid.sum() == 20 * 10 + 2 * (20 + 10)  # its 20 x 10 cells and those sharing an edge with them
     ahead = memory.scan((2.0, 2.0, 0.0))  # the box's near side 0.5 m ahead: nearness 1 - 0.5 / 2
     assert ahead[4] == pytest.approx(0.75, abs=0.03) and ahead[[0, 1, 2, 5, 6, 7]].max() == 0.0
+
+
+def test_the_map_marks_the_room_walls_outside_the_grid_along_their_inner_faces():
+    wall = Footprints(rects=np.array([[2.5, -0.05, 2.6, 0.05, 0.0]]), circles=np.zeros((0, 3)))  # y -0.1-0, the room's
+    memory = ObstacleMemory(bins=8, range_m=2.0, cell_m=0.05)
+    memory.reset((5.0, 4.0))
+    memory.add_map(wall.clearance)
+    assert memory.grid[:, 0].all() and memory.grid[:, 1:].sum() == 0  # the row of cells along the face
+    facing = memory.scan((2.0, 0.5, -np.pi / 2))  # the face 0.5 m ahead, the first row's centres 0.475 m
+    assert facing[4] == pytest.approx(1 - 0.475 / 2.0, abs=1e-3)  # the nearest centre 2.5 cm to the side
 
 
 def test_bad_memory_sizes_are_errors():
