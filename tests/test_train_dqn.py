@@ -452,9 +452,11 @@ def test_the_clutter_preset_is_the_recipe_of_the_committed_clutter_agent(compose
     stored = stored_config(load_checkpoint("checkpoints/dqn_semantic_seed2.pt", "dqn"))  # v16 in docs/dqn.md
     cfg = compose_config("train_dqn", ["preset=clutter"])
     check_config(cfg, validate)
-    composed = OmegaConf.to_container(cfg, resolve=True)
+    composed, recipe = OmegaConf.to_container(cfg, resolve=True), OmegaConf.to_container(stored)
+    assert recipe["train"].pop("select_last") is False  # added since; it picks best.pt, it trains nothing
+    assert composed["train"].pop("select_last") is True
     for key in TRAINING_KEYS:
-        assert composed[key] == OmegaConf.to_container(stored)[key], key
+        assert composed[key] == recipe[key], key
     assert cfg.train.lr == 2.5e-4 and cfg.train.eval_episodes == 20  # the paper preset's, under the recipe
 
 
