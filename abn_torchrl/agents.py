@@ -50,7 +50,7 @@ ADDED_OPTIONS = {
               "select_last": False,
               "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
                         "pretrain_updates": 0},
-              "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0}},
+              "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0, "forward_tolerance_m": 0.0}},
 }  # fmt: skip
 
 

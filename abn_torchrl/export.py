@@ -49,8 +49,10 @@ def describe_training(state: dict) -> list[str]:
     labels = train.get("teacher_labels", {})
     if labels.get("weight"):
         anneal = f", falling linearly to 0 at {labels['anneal_frames']} frames" if labels.get("anneal_frames") else ""
-        lines += [f"- the geodesic teacher's action on every replayed state, large margin {labels['margin']:g} x "
-                  f"{labels['weight']:g}{anneal} (`train.teacher_labels`)"]  # fmt: skip
+        tolerance = labels.get("forward_tolerance_m", 0.0)
+        drives_on = f", driving on within {tolerance:g} m of the best heading" if tolerance else ""
+        lines += [f"- the geodesic teacher's action on every replayed state{drives_on}, large margin "
+                  f"{labels['margin']:g} x {labels['weight']:g}{anneal} (`train.teacher_labels`)"]  # fmt: skip
     if not train.get("td_weight", 1.0):
         lines += ["- no TD loss (`train.td_weight=0`): the teacher's labels alone trained it (pure DAgger)"]
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]

@@ -107,6 +107,7 @@ class TeacherLabelsConfig:
     weight: float = MISSING
     margin: float = MISSING
     anneal_frames: int = MISSING
+    forward_tolerance_m: float = MISSING
 
 
 @dataclass
@@ -201,6 +202,9 @@ class TrainConfig:
         if self.teacher_labels.anneal_frames < 0:  # an int: the schema's type
             raise ValueError("train.teacher_labels.anneal_frames must be >= 0 (0: a constant weight), got "
                              f"{self.teacher_labels.anneal_frames!r}")  # fmt: skip
+        if require_number(self.teacher_labels.forward_tolerance_m, "train.teacher_labels.forward_tolerance_m") < 0:
+            raise ValueError("train.teacher_labels.forward_tolerance_m must be >= 0 (0: the exact best heading), got "
+                             f"{self.teacher_labels.forward_tolerance_m!r}")  # fmt: skip
         if require_number(self.td_weight, "train.td_weight") < 0:
             raise ValueError(f"train.td_weight must be >= 0, got {self.td_weight!r}")
         if not self.td_weight and not (self.teacher_labels.weight and not self.teacher_labels.anneal_frames):

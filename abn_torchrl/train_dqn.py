@@ -90,16 +90,19 @@ def validate(cfg: DictConfig) -> None:
 
 
 def make_training_env(env_cfg: dict, torch_threads: int = 1, stall_limit: int = 0, stall_penalty: float = 0.0,
-                       teacher_labels: bool = False, seed: int | None = None):  # fmt: skip
+                       teacher_labels: bool = False, seed: int | None = None,
+                       forward_tolerance_m: float = 0.0):  # fmt: skip
     """The collector's env: ``make_env``, the stall termination (``train.stall_limit`` > 0), the geodesic teacher's
-    labels (``train.teacher_labels``) and an episode-return counter. Runs in each worker, so it also sets that
-    process's torch threads (the policy forward there must not oversubscribe)."""
+    labels (``train.teacher_labels``, driving on within ``forward_tolerance_m``) and an episode-return counter.
+    Runs in each worker, so it also sets that process's torch threads (the policy forward there must not
+    oversubscribe)."""
     torch.set_num_threads(torch_threads)
     env = make_env(env_cfg, seed=seed)
     if stall_limit:
         env.append_transform(StallTermination(stall_limit, stall_penalty))
     if teacher_labels:
-        env.append_transform(TeacherLabel(GeodesicTeacher, out_key=TEACHER_KEY))
+        teacher = partial(GeodesicTeacher, forward_tolerance_m=forward_tolerance_m)
+        env.append_transform(TeacherLabel(teacher, out_key=TEACHER_KEY))
     env.append_transform(RewardSum())
     return env
 
@@ -488,8 +491,9 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
     evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints)
     collector = None
-    env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty,
-                     bool(t.teacher_labels.weight))  # fmt: skip
+    labels = t.teacher_labels
+    env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty, bool(labels.weight),
+                     forward_tolerance_m=labels.forward_tolerance_m)  # fmt: skip
     if learner.demos is not None:
         prepare_demonstrations(cfg, env_fn, learner, state, checkpoints)
     if t.frames > state.frames:

@@ -2,6 +2,7 @@
 not a test): the on-policy agreement, beside the replay agreement that ``teacher_agreement`` logs in training.
 
     python benchmarks/teacher_agreement.py CHECKPOINT [--episodes 8] [--first-seed 1000000] [--show 60]
+                                           [--forward-tolerance 0.0]
 
 Runs greedy episodes in the checkpoint's own env config with the teacher's labels (``train.teacher_labels``' env),
 from episode seed ``--first-seed`` on, and prints per episode the outcome, the agreement and the first ``--show``
@@ -29,10 +30,13 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=8)
     parser.add_argument("--first-seed", type=int, default=1_000_000, help="the periodic evaluation's first seed")
     parser.add_argument("--show", type=int, default=60, help="actions printed per episode")
+    parser.add_argument("--forward-tolerance", type=float, default=0.0,
+                        help="the teacher drives on while its heading lands within this (m) of the best")  # fmt: skip
     args = parser.parse_args()
 
     policy, cfg = load_dqn(args.checkpoint)
-    env = make_training_env(OmegaConf.to_container(cfg.env, resolve=True), teacher_labels=True, seed=0)
+    env = make_training_env(OmegaConf.to_container(cfg.env, resolve=True), teacher_labels=True, seed=0,
+                            forward_tolerance_m=args.forward_tolerance)  # fmt: skip
     actions, labels = [], []
     for seed in range(args.first_seed, args.first_seed + args.episodes):
         with torch.no_grad():

@@ -178,11 +178,13 @@ def test_annealed_teacher_labels_fall_linearly_to_zero_and_then_leave_the_loss(c
 
 
 def test_without_the_td_loss_the_labels_alone_make_the_greedy_action_the_teachers(compose_config):
-    dagger = ["train.teacher_labels.weight=1.0", "train.td_weight=0", "train.lr=3e-3"]
+    dagger = ["train.teacher_labels.weight=1.0", "train.td_weight=0", "train.lr=3e-3",
+              "train.teacher_labels.forward_tolerance_m=0.05"]  # fmt: skip
     cfg = compose_config("train_dqn", [*TINY, *dagger])
     check_config(cfg, validate)
+    torch.manual_seed(0)  # the network's initialisation and the batches (seeds 0-7 all pass)
     learner = Learner(cfg)
-    env = make_training_env(dict(cfg.env), teacher_labels=True, seed=0)
+    env = make_training_env(dict(cfg.env), teacher_labels=True, seed=0, forward_tolerance_m=0.05)
     rollout = env.rollout(32, break_when_any_done=False)
     rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
     learner.store(rollout.unsqueeze(0))
@@ -192,13 +194,14 @@ def test_without_the_td_loss_the_labels_alone_make_the_greedy_action_the_teacher
     assert last["loss_teacher"] < first["loss_teacher"] and last["teacher_agreement"] >= 0.9
     card = "\n".join(describe_training({"config": OmegaConf.to_container(cfg), "frames": 0, "updates": 0,
                                          "wall_time_s": 0.0}))  # fmt: skip
-    assert "no TD loss (`train.td_weight=0`)" in card
+    assert "no TD loss (`train.td_weight=0`)" in card and "driving on within 0.05 m of the best heading" in card
 
 
 @pytest.mark.parametrize(
     ("overrides", "message"),
     [
         (["train.td_weight=-1"], r"train\.td_weight must be >= 0"),
+        (["train.teacher_labels.forward_tolerance_m=-0.1"], r"train\.teacher_labels\.forward_tolerance_m must be >= 0"),
         (["train.td_weight=0"], r"train\.td_weight=0 .* needs a constant train\.teacher_labels\.weight > 0"),
         (
             ["train.td_weight=0", "train.teacher_labels.weight=1", "train.teacher_labels.anneal_frames=10"],

@@ -270,14 +270,20 @@ class GeodesicTeacher:
     forward step lands nearest the goal by geodesic distance, and turns toward it, or drives if it is the
     current one.
     The distances keep ``margin_m`` beyond the robot radius (the bare radius where the robot stands closer).
+    With ``forward_tolerance_m`` it drives on while the current heading's step lands within that much of the best
+    one's: among 16 headings the current one is rarely the exact best, so without it the teacher re-aims at
+    nearly every step, one good driver's arbitrary choice among equally good ones.
 
     Unlike the path followers it needs no path from the episode's start, so it labels the states an agent
     drives into (DAgger's expert, Ross et al. 2011); it recomputes its distance field (one Dijkstra) when
     it sees a new item. Reads the env's state; one env, unbatched."""
 
-    def __init__(self, env: EnvBase, margin_m: float = 0.06, sight_m: float = 3.0, min_pixels: int = 8) -> None:
+    def __init__(self, env: EnvBase, margin_m: float = 0.06, sight_m: float = 3.0, min_pixels: int = 8,
+                 forward_tolerance_m: float = 0.0) -> None:  # fmt: skip
+        if not forward_tolerance_m >= 0:
+            raise ValueError(f"forward_tolerance_m must be >= 0, got {forward_tolerance_m!r}")
         self.nav = base_env(env)
-        self.margin = margin_m
+        self.margin, self.forward_tolerance = margin_m, forward_tolerance_m
         self._seen = SeenClutter(sight_m, min_pixels)
         self._episode: Episode | None = None
         self._fields: dict[float, tuple[GeodesicDistance, np.ndarray]] = {}
@@ -310,6 +316,8 @@ class GeodesicTeacher:
             geodesic, field = self._field(grid, margin)
             distance = np.where(free, geodesic.at_points(field, ends), np.inf)
             if np.isfinite(distance).any():
+                if distance[0] <= distance.min() + self.forward_tolerance:  # turns[0] is the current heading
+                    return FORWARD
                 choice = turns[int(np.argmin(distance))]
                 return FORWARD if choice == 0 else TURN_LEFT if choice > 0 else TURN_RIGHT
         return TURN_LEFT  # boxed in on the known map: turning is the only move that cannot collide

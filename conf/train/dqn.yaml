@@ -61,6 +61,8 @@ teacher_labels:              # DAgger-style labels: the geodesic teacher's actio
   weight: 0.0                # > 0: this x the large-margin loss toward that action, on every replayed transition
   margin: 0.8                # the teacher's action must beat every other by this
   anneal_frames: 0           # > 0: the weight falls linearly to 0 at this many frames (kickstarting); 0: constant
+  forward_tolerance_m: 0.0   # the teacher drives on while its heading's step lands within this of the best one's (0:
+                             # it re-aims at every step; 0.05: v25 agrees with it on 0.615 of its states, not 0.525)
 td_weight: 1.0               # of DQNLoss's TD loss; 0 with constant labels: the labels alone train the network (pure
                              # DAgger, Ross et al. 2011), the imitation bound of what the agent's inputs can drive by
 logger: csv                  # csv | tensorboard

@@ -11,6 +11,7 @@ import torch
 
 from abn_torchrl.envs import GeodesicTeacher, HomeNavEnv, OccupancyReplanner, OracleFollower, Replanner, follow_episode
 from abn_torchrl.envs.clutter import ClutterConfig, densify
+from abn_torchrl.envs.core import FORWARD
 from abn_torchrl.envs.evaluation import rollout_episode
 from abn_torchrl.envs.follower import true_map_path
 from abn_torchrl.scene.geometry import rects_overlap
@@ -178,6 +179,24 @@ def test_the_geodesic_teacher_reaches_the_goal_from_the_start_and_from_wherever_
                 break
         assert state["success"].item() and not state["collision"].item(), f"seed {seed}: after {moved} random steps"
     assert taken_over >= 4  # 5 of the 8 random detours end without a crash
+
+
+def test_a_teacher_with_a_forward_tolerance_drives_on_where_the_exact_one_re_aims_and_still_arrives():
+    env = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, **SMALL)
+    exact, tolerant = GeodesicTeacher(env), GeodesicTeacher(env, forward_tolerance_m=0.05)
+    forward = exact_forward = 0
+    for seed in range(4):
+        env.set_seed(seed)
+        state = env.reset()
+        while not state["done"].item():
+            action, exact_action = tolerant.act(), exact.act()
+            assert exact_action != FORWARD or action == FORWARD  # it drives wherever the exact teacher does
+            forward, exact_forward = forward + (action == FORWARD), exact_forward + (exact_action == FORWARD)
+            state = env.step(state.set("action", torch.tensor(action)))["next"]
+        assert state["success"].item() and not state["collision"].item(), f"seed {seed}"
+    assert forward > exact_forward  # and on some states where the exact one turns
+    with pytest.raises(ValueError, match="forward_tolerance_m must be >= 0"):
+        GeodesicTeacher(env, forward_tolerance_m=-0.1)
 
 
 def test_a_view_is_rendered_once_per_pose_and_scene_and_again_when_the_clutter_is_hidden(cluttered, monkeypatch):
