@@ -57,7 +57,7 @@ def main() -> None:
             agrees = (taken[where] == action).float().mean()
             print(f"  teacher {letter}: {int(where.sum())} states, agent agrees on {agrees:.3f}")
     per_episode = [(a[1:], a[:-1], lab[1:]) for a, lab in zip(actions, labels, strict=True)]
-    back = torch.cat([(now + before == 3) & (now != 0) & (before != 0) for now, before, _ in per_episode])
+    back = torch.cat([now + before == 3 for now, before, _ in per_episode])  # a left after a right or the reverse
     back_labels = torch.cat([lab for _, _, lab in per_episode])
     back_taken = torch.cat([now for now, _, _ in per_episode])
     if back.any():

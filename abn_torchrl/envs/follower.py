@@ -318,8 +318,7 @@ class GeodesicTeacher:
             if np.isfinite(distance).any():
                 if distance[0] <= distance.min() + self.forward_tolerance:  # turns[0] is the current heading
                     return FORWARD
-                choice = turns[int(np.argmin(distance))]
-                return FORWARD if choice == 0 else TURN_LEFT if choice > 0 else TURN_RIGHT
+                return TURN_LEFT if turns[int(np.argmin(distance))] > 0 else TURN_RIGHT
         return TURN_LEFT  # boxed in on the known map: turning is the only move that cannot collide
 
     def __call__(self, tensordict: TensorDictBase) -> TensorDictBase:
