@@ -37,6 +37,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
         image_size=env_config.image_size,
         subgoal_scalars=subgoal_scalars(env_config, transform),
         dueling=cfg.model.dueling,
+        recurrent_hidden=cfg.model.recurrent_hidden,
     )
 
 
@@ -44,10 +45,10 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 # (``train.save_replay`` changes no behaviour: the default, so that a resumed old run saves its buffer from then on).
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0},
-    "model": {"dueling": False},
+    "model": {"dueling": False, "recurrent_hidden": 0},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True, "td_weight": 1.0,
-              "select_last": False,
+              "select_last": False, "sequence_length": 16, "sequence_warmup": 4,
               "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
                         "pretrain_updates": 0},
               "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0, "forward_tolerance_m": 0.0}},
@@ -79,8 +80,21 @@ def load_dqn_network(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
     state = load_checkpoint(path, "dqn")
     cfg = stored_config(state)
     network = build_network(cfg)
-    load_state(DQNLoss(make_q_actor(network), delay_value=True), state["loss"], "network", path)
+    load_state(
+        DQNLoss(make_q_actor(network), delay_value=True, action_space="categorical"), state["loss"], "network", path
+    )
     return network.eval(), cfg
+
+
+def load_one_frame_dqn(path: str | Path) -> tuple[NavQNetwork, DictConfig]:
+    """:func:`load_dqn_network` for what explains one image's Q-values (the attention branch, its maps and
+    scores): a recurrent DQN's Q-values also depend on its hidden state, so it is refused."""
+    network, cfg = load_dqn_network(path)
+    if network.recurrent_hidden:
+        raise CheckpointError(f"{path} is a recurrent DQN (model.recurrent_hidden={network.recurrent_hidden}): the "
+                              "attention branch explains one-frame networks; evaluate it with python -m "
+                              "abn_torchrl.evaluate")  # fmt: skip
+    return network, cfg
 
 
 def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:

@@ -18,7 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 from tensordict import TensorDictBase
 from torchrl.record import CSVLogger
 
-from abn_torchrl.agents import load_dqn_network
+from abn_torchrl.agents import load_one_frame_dqn
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import save_checkpoint
@@ -85,7 +85,7 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
 def distill(cfg: DistillJob, run_dir: Path) -> dict:
     """Distil a branch on ``cfg.dqn_checkpoint`` into ``run_dir``; returns what ``distill.json`` holds."""
     torch.set_num_threads(cfg.torch_threads)
-    dqn, train_cfg = load_dqn_network(cfg.dqn_checkpoint)
+    dqn, train_cfg = load_one_frame_dqn(cfg.dqn_checkpoint)
     dqn.requires_grad_(False)
     env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
     data = collect_dataset(dqn, env_cfg, cfg.distill.frames, cfg.distill.epsilon, cfg.seed)

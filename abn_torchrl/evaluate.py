@@ -42,6 +42,7 @@ from abn_torchrl.envs.counterfactual import CameraReliance
 from abn_torchrl.envs.evaluation import base_env, run_trial, success_interval, summarize
 from abn_torchrl.envs.factory import split_env_config
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
+from abn_torchrl.modules import carry_recurrent_state
 from abn_torchrl.record import save_reliance_figure
 from abn_torchrl.scene import save_topdown
 from abn_torchrl.scene.layout import resolve_scene_path
@@ -124,6 +125,8 @@ def evaluate_policy(
     nav = base_env(env)
     if isinstance(policy, str):
         policy = baseline_policy(policy, env)
+    else:  # a recurrent DQN's env carries its hidden state
+        env = carry_recurrent_state(env, policy)
     probe = CameraReliance(policy, env, **reliance) if reliance else None
     acting = epsilon_greedy(probe or policy, env.action_spec, epsilon) if epsilon else probe or policy
     results, plotted = [], {}

@@ -67,6 +67,9 @@ def validate(cfg: DictConfig) -> None:
     else:
         train_cfg = stored_config(checked_load("dqn_checkpoint", load_checkpoint, cfg.dqn_checkpoint, "dqn"))
         agent = "dqn_checkpoint"
+    if train_cfg.model.recurrent_hidden:
+        raise ConfigError(f"model.recurrent_hidden ({agent}): the pipeline's attention branch explains one-frame "
+                          "networks; train and evaluate a recurrent DQN with train_dqn and evaluate")  # fmt: skip
     require_positive_int(cfg.evaluate.trials, "evaluate.trials")
     require_positive_int(cfg.evaluate.real_trials_in_table, "evaluate.real_trials_in_table")
     planned_segnet = None

@@ -18,7 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 from abn_torchrl.agents import (
     checked_load,
     load_branch,
-    load_dqn_network,
+    load_one_frame_dqn,
     load_segnet,
     training_seeds,
     validate_real_proxy,
@@ -46,7 +46,7 @@ def validate(cfg: DictConfig) -> None:
     require_positive_int(cfg.torch_threads, "torch_threads")
     require_choices(cfg.layouts, available_layouts(), "layouts")
     require_choices([cfg.map_variant], MAP_VARIANTS, "map_variant")
-    dqn, train_cfg = checked_load("dqn_checkpoint", load_dqn_network, cfg.dqn_checkpoint)
+    dqn, train_cfg = checked_load("dqn_checkpoint", load_one_frame_dqn, cfg.dqn_checkpoint)
     if train_cfg.env.input != "semantic":
         raise ConfigError(f"dqn_checkpoint: the demo feeds the SegNet's output to the DQN, so it needs a semantic "
                           f"agent, got input {train_cfg.env.input!r}")  # fmt: skip
@@ -75,7 +75,7 @@ class DemoJob(StageJob):
 def real_demo(cfg: DemoJob, run_dir: Path) -> dict:
     """One explained rollout per layout in the real proxy; returns each episode's outcome."""
     torch.set_num_threads(cfg.torch_threads)
-    dqn, train_cfg = load_dqn_network(cfg.dqn_checkpoint)
+    dqn, train_cfg = load_one_frame_dqn(cfg.dqn_checkpoint)
     policy = make_explained_policy(dqn, load_branch(cfg.attention_checkpoint, dqn), cfg.map_variant)
     segnet, _ = load_segnet(cfg.real_proxy["segnet"])
     env_cfg = OmegaConf.to_container(OmegaConf.merge(train_cfg.env, cfg.real_proxy["env"]), resolve=True)

@@ -124,6 +124,8 @@ class TrainConfig:
     replay_images: str = MISSING
     batch_size: int = MISSING
     learning_starts: int = MISSING
+    sequence_length: int = MISSING
+    sequence_warmup: int = MISSING
     updates_per_batch: int = MISSING
     lr: float = MISSING
     gamma: float = MISSING
@@ -162,6 +164,11 @@ class TrainConfig:
                                  "target_update_interval eval_every_frames eval_episodes checkpoint_every_frames "
                                  "torch_threads eps_frames n_steps")  # fmt: skip
         _above_zero(self, "train", "lr grad_clip soft_update_tau")
+        if self.sequence_length < 2:
+            raise ValueError(f"train.sequence_length must be at least 2 transitions, got {self.sequence_length}")
+        if not 0 <= self.sequence_warmup < self.sequence_length:
+            raise ValueError(f"train.sequence_warmup must be in [0, train.sequence_length): the first steps of a "
+                             f"sequence without loss, got {self.sequence_warmup}")  # fmt: skip
         if self.select_top_k < 0:
             raise ValueError(f"train.select_top_k must be 0 (off) or a number of checkpoints, got {self.select_top_k}")
         if self.select_top_k:
@@ -260,10 +267,14 @@ class ModelConfig:
     channels: list[int] = MISSING
     subgoal_channels: int = MISSING
     hidden: int = MISSING
+    recurrent_hidden: int = MISSING
     dueling: bool = MISSING
 
     def __post_init__(self) -> None:
         _positive(self, "model", "subgoal_channels hidden")
+        if self.recurrent_hidden < 0:
+            raise ValueError(f"model.recurrent_hidden must be 0 (no GRU) or a number of units, "
+                             f"got {self.recurrent_hidden}")  # fmt: skip
         if not self.channels:
             raise ValueError("model.channels must list at least one width")
         for width in self.channels:

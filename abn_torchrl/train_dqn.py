@@ -26,9 +26,9 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tensordict import TensorDictBase
 from tensordict.nn import TensorDictSequential
-from torchrl.data import LazyTensorStorage, TensorDictReplayBuffer
+from torchrl.data import Categorical, LazyTensorStorage, TensorDictReplayBuffer
 from torchrl.envs import RewardSum
-from torchrl.modules import EGreedyModule
+from torchrl.modules import EGreedyModule, set_recurrent_mode
 from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers import get_logger
 from tqdm import tqdm
@@ -39,10 +39,25 @@ from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
 from abn_torchrl.config import CONF_DIR, ConfigError
-from abn_torchrl.data import ProportionalSampler, demonstrations, load_replay, replay_dir, save_replay
-from abn_torchrl.envs import GeodesicTeacher, make_env
+from abn_torchrl.data import (
+    LOSS_MASK_KEY,
+    ProportionalSampler,
+    as_sequences,
+    demonstrations,
+    load_replay,
+    replay_dir,
+    save_replay,
+)
+from abn_torchrl.envs import ACTION_NAMES, GeodesicTeacher, make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
-from abn_torchrl.modules import IMAGE_KEY, SUBGOAL_KEY, make_q_actor
+from abn_torchrl.modules import (
+    IMAGE_KEY,
+    RECURRENT_STATE_KEY,
+    SUBGOAL_KEY,
+    carry_recurrent_state,
+    make_q_actor,
+    recurrent_state_transforms,
+)
 from abn_torchrl.objectives import LargeMarginLoss
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars, trim_csv_scalars
 from abn_torchrl.transforms import StallTermination, TeacherLabel, WorkerMultiStep, ended_by_stall, split_streams
@@ -50,6 +65,7 @@ from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 STORED_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "action"]
 STORED_NEXT_KEYS = [IMAGE_KEY, SUBGOAL_KEY, "reward", "done", "terminated"]
+RECURRENT_KEYS = [RECURRENT_STATE_KEY, "is_init", ("next", RECURRENT_STATE_KEY)]  # also stored for a recurrent network
 IMAGE_KEYS = [IMAGE_KEY, ("next", IMAGE_KEY)]  # [0, 1] floats, stored as uint8 with train.replay_images=uint8
 MULTISTEP_EXTRAS = ["gamma", "nonterminal", ("next", "original_reward")]  # written by MultiStepTransform, unused
 EVAL_SCALARS = ["eval_success_rate", "eval_spl", "eval_collisions"]
@@ -87,17 +103,38 @@ def validate(cfg: DictConfig) -> None:
     if last_eval_seed > cfg.seeds.navigation:
         raise ConfigError(f"eval_seed ({cfg.eval_seed}): the periodic evaluation and the final selection run episodes "
                           f"up to {last_eval_seed}, into seeds.navigation ({cfg.seeds.navigation})")  # fmt: skip
+    if cfg.model.recurrent_hidden:
+        check_recurrent(t)
+
+
+def check_recurrent(t: DictConfig) -> None:
+    """A recurrent network replays whole sequences of one worker's consecutive steps, through DQNLoss alone."""
+    if t.batch_size % t.sequence_length:
+        raise ConfigError(f"train.batch_size ({t.batch_size}) must be a multiple of train.sequence_length "
+                          f"({t.sequence_length}): a recurrent network's batches are whole sequences")  # fmt: skip
+    if t.frames_per_batch // t.num_workers < t.sequence_length:
+        raise ConfigError(f"train.frames_per_batch / train.num_workers ({t.frames_per_batch // t.num_workers}) must "
+                          f"be at least train.sequence_length ({t.sequence_length}): sequences are cut from each "
+                          "worker's batches")  # fmt: skip
+    for key, on in (("prioritized_replay", t.prioritized_replay), ("demos.frames", t.demos.frames),
+                    ("teacher_labels.weight", t.teacher_labels.weight)):  # fmt: skip
+        if on:
+            raise ConfigError(f"train.{key}: not implemented for a recurrent network (model.recurrent_hidden > 0); "
+                              "it trains on the TD loss over replayed sequences")  # fmt: skip
 
 
 def make_training_env(env_cfg: dict, torch_threads: int = 1, stall_limit: int = 0, stall_penalty: float = 0.0,
                        teacher_labels: bool = False, seed: int | None = None,
-                       forward_tolerance_m: float = 0.0):  # fmt: skip
-    """The collector's env: ``make_env``, the stall termination (``train.stall_limit`` > 0), the geodesic teacher's
-    labels (``train.teacher_labels``, driving on within ``forward_tolerance_m``) and an episode-return counter.
-    Runs in each worker, so it also sets that process's torch threads (the policy forward there must not
-    oversubscribe)."""
+                       forward_tolerance_m: float = 0.0, recurrent_state: tuple = ()):  # fmt: skip
+    """The collector's env: ``make_env``, a recurrent policy's ``recurrent_state`` transforms
+    (:func:`~abn_torchrl.modules.recurrent_state_transforms`), the stall termination (``train.stall_limit`` > 0), the
+    geodesic teacher's labels (``train.teacher_labels``, driving on within ``forward_tolerance_m``) and an
+    episode-return counter. Runs in each worker, so it also sets that process's torch threads (the policy
+    forward there must not oversubscribe)."""
     torch.set_num_threads(torch_threads)
     env = make_env(env_cfg, seed=seed)
+    for transform in recurrent_state:
+        env.append_transform(transform.clone())
     if stall_limit:
         env.append_transform(StallTermination(stall_limit, stall_penalty))
     if teacher_labels:
@@ -189,27 +226,35 @@ class Learner:
     stored as uint8 unless ``train.replay_images=float32``). With ``train.demos.frames`` (DQfD) a second
     buffer holds the teacher's n-step transitions: every replayed batch draws ``train.demos.ratio`` of its
     transitions from it (0: none; they serve the pre-training only), and those also get the large-margin loss
-    on the teacher's actions."""
+    on the teacher's actions. A recurrent network (``model.recurrent_hidden``) stores and replays sequences of
+    ``train.sequence_length`` transitions (:func:`~abn_torchrl.data.as_sequences`) and takes the loss over
+    their time dim, without their warm-up steps."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
         self.actor = make_q_actor(build_network(cfg))
-        self.egreedy = EGreedyModule(self.actor.spec, eps_init=t.eps_init, eps_end=t.eps_end,
+        self.recurrent = bool(cfg.model.recurrent_hidden)
+        self.egreedy = EGreedyModule(Categorical(len(ACTION_NAMES)), eps_init=t.eps_init, eps_end=t.eps_end,
                                      annealing_num_steps=t.eps_frames)  # fmt: skip
         self.explore = TensorDictSequential(self.actor, self.egreedy)
-        self.loss = DQNLoss(self.actor, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn)
+        self.loss = DQNLoss(self.actor, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn,
+                            action_space="categorical")  # fmt: skip
         self.loss.make_value_estimator(gamma=t.gamma)
+        self.sequence = (t.sequence_length, t.sequence_warmup) if self.recurrent else None
+        if self.recurrent:
+            self.loss.loss_mask_key = LOSS_MASK_KEY
         if t.target_update == "hard":
             self.target = HardUpdate(self.loss, value_network_update_interval=t.target_update_interval)
         else:
             self.target = SoftUpdate(self.loss, tau=t.soft_update_tau)
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
-        storage = LazyTensorStorage(t.buffer_size)
+        self.per_item = per_item = t.sequence_length if self.recurrent else 1  # transitions per stored item
+        storage = LazyTensorStorage(t.buffer_size // per_item)
         self.prioritized = t.prioritized_replay
         sampler = ProportionalSampler(t.buffer_size, t.priority_alpha, t.priority_beta) if self.prioritized else None
         self.batch_size, self.demo_share = t.batch_size, round(t.batch_size * t.demos.ratio) if t.demos.frames else 0
         self.buffer = TensorDictReplayBuffer(storage=storage, sampler=sampler,
-                                             batch_size=t.batch_size - self.demo_share)  # fmt: skip
+                                             batch_size=(t.batch_size - self.demo_share) // per_item)  # fmt: skip
         self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
         self.grad_clip, self.td_weight = t.grad_clip, t.td_weight
         self.compact = t.replay_images == "uint8"
@@ -218,12 +263,16 @@ class Learner:
             self.demos = TensorDictReplayBuffer(storage=LazyTensorStorage(t.demos.frames))
             self.demo_multistep = WorkerMultiStep(t.n_steps, t.gamma)
             self.margin, self.margin_weight = LargeMarginLoss(self.actor, t.demos.margin), t.demos.weight
-        self.stored_keys, self.teacher = STORED_KEYS, None
+        self.stored_keys, self.teacher = STORED_KEYS + RECURRENT_KEYS * self.recurrent, None
         if t.teacher_labels.weight:
             self.stored_keys = [*STORED_KEYS, TEACHER_KEY]
             self.teacher = LargeMarginLoss(self.actor, t.teacher_labels.margin)
             self.teacher.set_keys(action=TEACHER_KEY)
             self.teacher_labels = t.teacher_labels
+
+    @property
+    def stored_transitions(self) -> int:
+        return len(self.buffer) * self.per_item
 
     def teacher_weight(self, frames: int) -> float:
         """The labels' weight after ``frames`` collected frames: ``train.teacher_labels.weight``, falling
@@ -240,6 +289,8 @@ class Learner:
             ready = multistep(stream)
             if ready is not None:
                 transitions = ready.exclude("collector", *MULTISTEP_EXTRAS)
+                if self.sequence is not None:
+                    transitions = as_sequences(transitions, *self.sequence)
                 buffer.extend(pack_images(transitions) if self.compact else transitions)
 
     def sample(self, demonstrations_only: bool = False) -> tuple[TensorDictBase, int]:
@@ -260,7 +311,8 @@ class Learner:
             batch = unpack_images(batch) if self.compact else batch
             loss, logged = torch.zeros(()), {}
             if self.td_weight:  # 0: no TD loss, the labels alone train the network (pure DAgger)
-                loss_td = self.loss(batch)
+                with set_recurrent_mode(self.recurrent):  # a recurrent network: over the sequences' time dim
+                    loss_td = self.loss(batch)
                 loss, logged = self.td_weight * loss_td["loss"], {"loss": loss_td["loss"].item()}
             if n_demo:  # a second forward of the demonstrations: DQNLoss keeps its Q-values to itself
                 margin = self.margin(batch[-n_demo:])
@@ -342,8 +394,9 @@ class PeriodicEvaluation:
     are kept, and :meth:`select` re-evaluates them on fresh episodes: a few periodic episodes make the best
     of many evaluations a lucky draw more often than the best agent."""
 
-    def __init__(self, cfg: DictConfig, env_cfg: dict, logger, checkpoints: Path) -> None:
-        self.env, self.seeds = make_env(env_cfg), [cfg.eval_seed + i for i in range(cfg.train.eval_episodes)]
+    def __init__(self, cfg: DictConfig, env_cfg: dict, logger, checkpoints: Path, actor) -> None:
+        self.env = carry_recurrent_state(make_env(env_cfg), actor)  # the env of ``actor`` and its candidates
+        self.seeds = [cfg.eval_seed + i for i in range(cfg.train.eval_episodes)]
         self.cfg, self.logger = cfg, logger
         self.best_path, self.candidates_dir = checkpoints / "best.pt", checkpoints / "candidates"
 
@@ -418,7 +471,7 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
             logger.log_scalar("train_stall_end_rate", float(np.mean(recent["stall_end"])), step=state.frames)
         logger.log_scalar("train_episode_return", float(np.mean(recent["return"])), step=state.frames)
     logger.log_scalar("epsilon", learner.egreedy.eps.item(), step=state.frames)
-    if len(learner.buffer) < t.learning_starts:
+    if learner.stored_transitions < t.learning_starts:
         return 0.0
     started = time.perf_counter()
     logged = learner.update(t.updates_per_batch, frames=state.frames)
@@ -489,11 +542,12 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     if state.frames >= t.frames:
         print(f"already trained for {state.frames} frames (train.frames={t.frames})")
     logger = get_logger(t.logger, str(run_dir / "logs"), "dqn")
-    evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints)
+    evaluate = PeriodicEvaluation(cfg, env_cfg, logger, checkpoints, learner.actor)
     collector = None
     labels = t.teacher_labels
     env_fn = partial(make_training_env, env_cfg, t.torch_threads, t.stall_limit, t.stall_penalty, bool(labels.weight),
-                     forward_tolerance_m=labels.forward_tolerance_m)  # fmt: skip
+                     forward_tolerance_m=labels.forward_tolerance_m,
+                     recurrent_state=tuple(recurrent_state_transforms(learner.actor)))  # fmt: skip
     if learner.demos is not None:
         prepare_demonstrations(cfg, env_fn, learner, state, checkpoints)
     if t.frames > state.frames:

@@ -12,13 +12,15 @@ import torch
 import yaml
 from omegaconf import OmegaConf
 
-from abn_torchrl.agents import load_dqn, load_dqn_network, stored_config
+from abn_torchrl.agents import load_dqn, load_dqn_network, load_one_frame_dqn, stored_config
 from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
+from abn_torchrl.evaluate import evaluate_policy
 from abn_torchrl.export import describe_training
+from abn_torchrl.modules import recurrent_state_transforms
 from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, make_training_env, train, unpack_images, validate
 
 TINY = [
@@ -388,6 +390,76 @@ def test_the_replay_buffer_stores_uint8_images_and_replays_them_as_floats(compos
         atol = 0 if exact else 0.5 / 255 + 1e-6  # half a step, plus float32 rounding at a step's middle
         torch.testing.assert_close(unpacked[key], rollout[key][index], atol=atol, rtol=0)
     assert learner.update(1)["loss"] > 0
+
+
+RECURRENT = ["model.recurrent_hidden=16", "train.sequence_length=8", "train.sequence_warmup=2"]
+
+
+def test_a_recurrent_learner_replays_one_workers_steps_as_sequences_from_their_stored_hidden_state(compose_config):
+    torch.manual_seed(0)
+    cfg = compose_config("train_dqn", [*TINY, *RECURRENT, "train.n_steps=3", "env.max_steps=12"])
+    learner = Learner(cfg)
+    env = make_training_env(dict(cfg.env), seed=0, recurrent_state=tuple(recurrent_state_transforms(learner.actor)))
+    with torch.no_grad():
+        rollout = env.rollout(35, learner.explore, break_when_any_done=False)  # episodes of <= 12 steps
+    assert rollout["is_init"][1:].sum() >= 2
+    rollout["collector", "traj_ids"] = rollout["is_init"].squeeze(-1).cumsum(0)
+    learner.store(rollout.unsqueeze(0))  # the n-step transform holds the last 3 back: 32 steps, 4 sequences
+    stored = unpack_images(learner.buffer.storage[:])
+    assert stored.shape == (4, 8) and learner.stored_transitions == 32
+    flat = stored.reshape(-1)
+    torch.testing.assert_close(flat["image"], rollout["image"][:32], atol=0.5 / 255 + 1e-6, rtol=0)
+    torch.testing.assert_close(flat["recurrent_state"], rollout["recurrent_state"][:32])
+    assert torch.equal(flat["next", "is_init"], flat["is_init"])  # the target's pass resets where this one does
+    assert stored["loss_mask"].tolist() == [[False] * 2 + [True] * 6] * 4
+    done = rollout["next", "done"].squeeze(-1)
+    for t in range(32):  # a 3-step window ends 3 steps on or at its episode's end; its next hidden state is that step's
+        last = next((j for j in range(t, t + 3) if done[j]), t + 2)
+        torch.testing.assert_close(flat["next", "recurrent_state"][t], rollout["next", "recurrent_state"][last])
+        torch.testing.assert_close(flat["next", "image"][t], rollout["next", "image"][last], atol=0.5 / 255 + 1e-6,
+                                   rtol=0)  # fmt: skip
+    assert learner.buffer.sample().shape == (2, 8)  # batch_size 16 = 2 sequences of 8
+    gru = learner.actor[1].gru
+    before = gru.weight_hh_l0.detach().clone()
+    assert np.isfinite(learner.update(1)["loss"])
+    assert not torch.equal(before, gru.weight_hh_l0)  # the loss reaches the recurrent weights
+
+
+def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose_config, tmp_path, capsys):
+    first = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=128", "train.num_workers=1"])
+    check_config(first, validate)
+    train(first, tmp_path)
+    second = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=192", "train.num_workers=1"])
+    summary = train(second, tmp_path)
+    assert "replay buffer restored: 128 transitions" in capsys.readouterr().out
+    assert summary["frames"] == 192 and summary["updates"] > 0
+    actor, saved_cfg = load_dqn(tmp_path / "checkpoints" / "dqn.pt")
+    assert saved_cfg.model.recurrent_hidden == 16
+    plain = evaluate_policy("drqn", actor, saved_cfg.env, "seen", 3, 7, 0, tmp_path)
+    probed = evaluate_policy("drqn", actor, saved_cfg.env, "seen", 3, 7, 0, tmp_path, reliance={"max_distance_m": 3.0,
+                             "min_pixels": 1})  # fmt: skip
+    assert probed["camera_reliance"]["states"] > 0  # the counterfactuals ran, and left the hidden state alone:
+    assert probed["trials_detail"] == plain["trials_detail"]
+    card = "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
+    assert "a GRU of 16 units" in card and "sequences of 8 steps" in card
+    with pytest.raises(CheckpointError, match="recurrent DQN"):
+        load_one_frame_dqn(tmp_path / "checkpoints" / "dqn.pt")
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (["train.batch_size=20"], "train.batch_size .* multiple of train.sequence_length"),
+        (["train.frames_per_batch=8"], "train.frames_per_batch / train.num_workers"),
+        (["train.prioritized_replay=true"], "train.prioritized_replay: not implemented for a recurrent network"),
+        (["train.teacher_labels.weight=1"], "train.teacher_labels.weight: not implemented for a recurrent"),
+        (["train.sequence_warmup=8"], "train.sequence_warmup must be in"),
+        (["model.recurrent_hidden=-1"], "model.recurrent_hidden must be 0"),
+    ],
+)
+def test_bad_recurrent_configs_fail_fast_naming_the_key(compose_config, overrides, message):
+    with pytest.raises(ConfigError, match=message):
+        check_config(compose_config("train_dqn", [*TINY, *RECURRENT, *overrides]), validate)
 
 
 def test_prioritized_replay_draws_transitions_in_proportion_to_their_td_error(compose_config, monkeypatch):

@@ -1,8 +1,18 @@
-"""Replay components that torchrl's installed build cannot provide here, the replay buffer in checkpoints, and the
-teachers' demonstrations (DQfD)."""
+"""Replay components that torchrl's installed build cannot provide here, the replay buffer in checkpoints, the
+teachers' demonstrations (DQfD) and the sequences a recurrent network replays."""
 
 from abn_torchrl.data.demonstrations import TEACHERS, demonstrations
 from abn_torchrl.data.replay_checkpoint import load_replay, replay_dir, save_replay
 from abn_torchrl.data.samplers import ProportionalSampler
+from abn_torchrl.data.sequences import LOSS_MASK_KEY, as_sequences
 
-__all__ = ["TEACHERS", "ProportionalSampler", "demonstrations", "load_replay", "replay_dir", "save_replay"]
+__all__ = [
+    "LOSS_MASK_KEY",
+    "TEACHERS",
+    "ProportionalSampler",
+    "as_sequences",
+    "demonstrations",
+    "load_replay",
+    "replay_dir",
+    "save_replay",
+]

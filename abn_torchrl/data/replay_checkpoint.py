@@ -20,6 +20,11 @@ def replay_dir(checkpoint: str | Path) -> Path:
     return folder / "replay_buffer"
 
 
+def transitions(buffer: ReplayBuffer) -> int:
+    """How many transitions ``buffer`` holds: one per stored item, or a recurrent network's sequence length."""
+    return len(buffer) * buffer.storage[0].numel() if len(buffer) else 0
+
+
 def save_replay(buffer: ReplayBuffer, directory: Path, frames: int) -> None:
     """Dump ``buffer`` (storage, sampler, writer: torchrl's ``dumps``) to ``directory``, marked with the run's
     ``frames``. Written beside and then swapped in, so a kill leaves the previous buffer or the new one."""
@@ -28,7 +33,7 @@ def save_replay(buffer: ReplayBuffer, directory: Path, frames: int) -> None:
         shutil.rmtree(stale, ignore_errors=True)
     directory.parent.mkdir(parents=True, exist_ok=True)
     buffer.dumps(staging)
-    (staging / META).write_text(json.dumps({"frames": frames, "transitions": len(buffer)}))
+    (staging / META).write_text(json.dumps({"frames": frames, "transitions": transitions(buffer)}))
     if directory.exists():
         directory.rename(previous)
     staging.rename(directory)
@@ -50,4 +55,4 @@ def load_replay(buffer: ReplayBuffer, directory: Path, frames: int) -> str:
     except Exception as err:  # torchrl raises whatever its storage meets (shapes, capacity, missing files)
         raise CheckpointError(f"cannot load the replay buffer in {directory} ({type(err).__name__}: {err}); resume "
                               "with train.save_replay=false to start with an empty one") from err  # fmt: skip
-    return f"replay buffer restored: {len(buffer)} transitions from {directory}"
+    return f"replay buffer restored: {transitions(buffer)} transitions from {directory}"

@@ -8,10 +8,13 @@ from collections.abc import Callable, Iterable
 import numpy as np
 import torch
 from tensordict import TensorDictBase
-from torchrl.envs import EnvBase, TransformedEnv
+from torchrl.envs import Compose, EnvBase, InitTracker, TensorDictPrimer, TransformedEnv
 
 from abn_torchrl.envs.core import HomeNavCore
 from abn_torchrl.envs.evaluation import base_env
+
+# a recurrent actor's transforms (``is_init``, ``recurrent_state``): the counterfactual keeps the real step's
+STATE_CARRIERS = (InitTracker, TensorDictPrimer)
 
 
 def clutter_masks(core: HomeNavCore, max_distance_m: float) -> list[np.ndarray]:
@@ -34,11 +37,17 @@ def counterfactual_observation(
     env: EnvBase, tensordict: TensorDictBase, indices: Iterable[int] | None = None
 ) -> TensorDictBase:
     """The observation ``tensordict`` (of ``env``'s current state) re-rendered without the clutter
-    items ``indices`` (all by default), through ``env``'s own transforms."""
+    items ``indices`` (all by default), through ``env``'s own transforms (but :data:`STATE_CARRIERS`)."""
     counterfactual = tensordict.exclude("action").clone()
     for key, value in render_without_clutter(base_env(env).core, indices).items():
         counterfactual.set(key, torch.from_numpy(value))
-    return env.transform(counterfactual) if isinstance(env, TransformedEnv) else counterfactual
+    if not isinstance(env, TransformedEnv):
+        return counterfactual
+    transforms = env.transform.transforms if isinstance(env.transform, Compose) else [env.transform]
+    for transform in transforms:
+        if not isinstance(transform, STATE_CARRIERS):
+            counterfactual = transform(counterfactual)
+    return counterfactual
 
 
 class CameraReliance:

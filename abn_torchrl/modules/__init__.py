@@ -10,13 +10,23 @@ from abn_torchrl.modules.attention_branch import (
     make_explained_policy,
     upsample,
 )
-from abn_torchrl.modules.q_network import IMAGE_KEY, SUBGOAL_KEY, NavQNetwork, SubgoalMaps, make_q_actor
+from abn_torchrl.modules.q_network import (
+    IMAGE_KEY,
+    RECURRENT_STATE_KEY,
+    SUBGOAL_KEY,
+    NavQNetwork,
+    SubgoalMaps,
+    carry_recurrent_state,
+    make_q_actor,
+    recurrent_state_transforms,
+)
 from abn_torchrl.modules.segnet import SegNet
 
 __all__ = [
     "EXPLAINED_OUT_KEYS",
     "IMAGE_KEY",
     "MAP_VARIANTS",
+    "RECURRENT_STATE_KEY",
     "SUBGOAL_KEY",
     "AttentionBranch",
     "ExplainedQNetwork",
@@ -25,7 +35,9 @@ __all__ = [
     "SharedConvExplainedQNetwork",
     "SubgoalMaps",
     "attention_map",
+    "carry_recurrent_state",
     "make_explained_policy",
     "make_q_actor",
+    "recurrent_state_transforms",
     "upsample",
 ]

@@ -1,15 +1,19 @@
-"""The navigation Q-network: a conv trunk, the paper's sub-goal maps, and a Q-value head."""
+"""The navigation Q-network: a conv trunk, the paper's sub-goal maps, and a Q-value head (optionally recurrent)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
 import torch
+from tensordict.nn import TensorDictModule, TensorDictSequential
 from torch import nn
 from torchrl.data import Categorical
-from torchrl.modules import QValueActor
+from torchrl.envs import EnvBase, InitTracker, Transform, TransformedEnv
+from torchrl.modules import GRUModule, QValueActor, QValueModule
+from torchrl.modules.utils import get_primers_from_module
 
 IMAGE_KEY, SUBGOAL_KEY = "image", "subgoal_features"
+RECURRENT_STATE_KEY = "recurrent_state"  # the GRU's hidden state, carried by the env (InitTracker + primer)
 
 
 class SubgoalMaps(nn.Module):
@@ -55,6 +59,9 @@ class NavQNetwork(nn.Module):
         image_size: input side, to size the head.
         subgoal_scalars: length of the sub-goal vector (2, or 5 with the previous action appended).
         dueling: end the head with value and advantage streams (:class:`DuelingLinear`) instead of one layer.
+        recurrent_hidden: > 0: a GRU of this many units between the head's hidden layer and its last layer
+            (DRQN, Hausknecht & Stone 2015): ``head`` then ends at the hidden layer, ``core`` is the GRU and
+            ``out`` the last layer, and :func:`make_q_actor` wires them with torchrl's ``GRUModule``.
 
     Examples:
         >>> net = NavQNetwork(in_channels=3)
@@ -72,6 +79,7 @@ class NavQNetwork(nn.Module):
         image_size: int = 64,
         subgoal_scalars: int = 2,
         dueling: bool = False,
+        recurrent_hidden: int = 0,
     ) -> None:
         super().__init__()
         layers, previous = [], in_channels
@@ -84,14 +92,19 @@ class NavQNetwork(nn.Module):
         self.feature_channels = previous + subgoal_channels
         with torch.no_grad():
             self.feature_size = tuple(self.trunk(torch.zeros(1, in_channels, image_size, image_size)).shape[-2:])
+        self.recurrent_hidden = recurrent_hidden
+        last_in = recurrent_hidden or hidden
+        last = DuelingLinear(last_in, n_actions) if dueling else nn.Linear(last_in, n_actions)
         self.head = nn.Sequential(
             nn.Conv2d(self.feature_channels, previous, 3, padding=1),
             nn.ReLU(),
             nn.Flatten(),
             nn.Linear(previous * self.feature_size[0] * self.feature_size[1], hidden),
             nn.ReLU(),
-            DuelingLinear(hidden, n_actions) if dueling else nn.Linear(hidden, n_actions),
+            *([] if recurrent_hidden else [last]),
         )
+        if recurrent_hidden:
+            self.core, self.out = nn.GRU(hidden, recurrent_hidden, batch_first=True), last
 
     def features(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
         """Conv features concatenated with the sub-goal maps, (..., feature_channels, h, w)."""
@@ -102,14 +115,55 @@ class NavQNetwork(nn.Module):
         return features.reshape(*batch, *features.shape[-3:])
 
     def q_values(self, features: torch.Tensor) -> torch.Tensor:
+        """Q-values from :meth:`features` (one-frame networks: a recurrent one's also depend on its hidden state)."""
+        if self.recurrent_hidden:
+            raise TypeError("a recurrent NavQNetwork's Q-values depend on its hidden state: run make_q_actor(network)")
+        return self._head(features)
+
+    def _head(self, features: torch.Tensor) -> torch.Tensor:
         batch = features.shape[:-3]
         return self.head(features.reshape(-1, *features.shape[-3:])).reshape(*batch, -1)
 
     def forward(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
-        return self.q_values(self.features(image, subgoal))
+        """Q-values; for a recurrent network the head's hidden layer, the GRU's input."""
+        return self._head(self.features(image, subgoal))
 
 
-def make_q_actor(network: NavQNetwork, n_actions: int = 3) -> QValueActor:
+def make_q_actor(network: NavQNetwork, n_actions: int = 3) -> QValueActor | TensorDictSequential:
     """The torchrl actor: reads ``image`` and ``subgoal_features``, writes ``action_value``,
-    ``chosen_action_value`` and the greedy ``action`` (a ``Categorical(n_actions)``)."""
-    return QValueActor(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], spec=Categorical(n_actions))
+    ``chosen_action_value`` and the greedy ``action`` (a ``Categorical(n_actions)``).
+
+    A recurrent network's actor also reads ``recurrent_state`` and ``is_init`` and writes
+    ``("next", "recurrent_state")``: one step at a time by default, a (B, T) batch of sequences under
+    torchrl's ``set_recurrent_mode(True)``. Its env needs :func:`carry_recurrent_state`."""
+    spec = Categorical(n_actions)
+    if not network.recurrent_hidden:
+        return QValueActor(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], spec=spec)
+    return TensorDictSequential(
+        TensorDictModule(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=["embed"]),
+        GRUModule(
+            gru=network.core,
+            in_keys=["embed", RECURRENT_STATE_KEY, "is_init"],
+            out_keys=["embed_out", ("next", RECURRENT_STATE_KEY)],
+        ),  # fmt: skip
+        TensorDictModule(network.out, in_keys=["embed_out"], out_keys=["action_value"]),
+        QValueModule(spec=spec),
+    )
+
+
+def recurrent_state_transforms(actor: TensorDictSequential | QValueActor) -> list[Transform]:
+    """What a recurrent ``actor``'s env must add (fresh instances): ``InitTracker`` (``is_init``, which zeroes the
+    hidden state at a reset) and the GRU's ``TensorDictPrimer`` (``recurrent_state`` in the specs, so a rollout
+    carries it from step to step). None for a one-frame actor."""
+    primer = get_primers_from_module(actor, warn=False)
+    return [] if primer is None else [InitTracker(), primer]
+
+
+def carry_recurrent_state(env: EnvBase, actor: TensorDictSequential | QValueActor) -> EnvBase:
+    """``env`` with :func:`recurrent_state_transforms` of ``actor`` appended (a one-frame actor's: as it is)."""
+    transforms = recurrent_state_transforms(actor)
+    if transforms:
+        env = env if isinstance(env, TransformedEnv) else TransformedEnv(env)
+        for transform in transforms:
+            env.append_transform(transform)
+    return env

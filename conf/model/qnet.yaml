@@ -6,4 +6,6 @@ defaults:
 channels: [16, 32, 32]
 subgoal_channels: 8
 hidden: 128
+recurrent_hidden: 0        # > 0: a GRU of this many units before the last layer (DRQN, Hausknecht & Stone 2015), trained on
+                           # replayed sequences (train.sequence_length); 0: the paper's one-frame network
 dueling: false             # true: the head ends in value and advantage streams, Q = V + A - mean(A) (Wang et al. 2016)

@@ -18,6 +18,10 @@ buffer_size: 10000           # the paper's replay buffer of 1e4 transitions
 replay_images: uint8         # uint8 (a quarter of the memory: exact for rgb and semantic, depth in 1/255 steps) | float32
 batch_size: 64
 learning_starts: 2000        # frames collected before the first update
+sequence_length: 16          # a recurrent network (model.recurrent_hidden > 0) replays sequences of this many consecutive
+                             # transitions of one worker, batch_size / sequence_length of them per batch, from the hidden
+                             # state stored at collection (R2D2's stored state)
+sequence_warmup: 4           # of those, the first ones only warm the hidden state up: no loss on them (R2D2's burn-in)
 updates_per_batch: 2         # optimiser steps per collected batch
 lr: 5.0e-4
 gamma: 0.99

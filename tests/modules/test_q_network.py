@@ -1,12 +1,14 @@
-"""NavQNetwork: shapes, the sub-goal injection, the exposed parts and the torchrl actor."""
+"""NavQNetwork: shapes, the sub-goal injection, the exposed parts, the torchrl actor and its recurrent variant."""
 
 from __future__ import annotations
 
 import pytest
 import torch
 from tensordict import TensorDict
+from torchrl.modules import set_recurrent_mode
 
-from abn_torchrl.modules import NavQNetwork, SubgoalMaps, make_q_actor
+from abn_torchrl.envs import make_env
+from abn_torchrl.modules import NavQNetwork, SubgoalMaps, carry_recurrent_state, make_q_actor
 
 
 @pytest.fixture
@@ -69,3 +71,53 @@ def test_the_dueling_head_is_value_plus_centred_advantage():
     advantage = dueling.advantage(hidden)
     torch.testing.assert_close(net.q_values(features), dueling.value(hidden) + advantage - advantage.mean(-1, True))
     torch.testing.assert_close(net.q_values(features).mean(-1, keepdim=True), dueling.value(hidden))
+
+
+@pytest.fixture
+def recurrent() -> NavQNetwork:
+    torch.manual_seed(0)
+    return NavQNetwork(in_channels=3, channels=(8, 16, 16), subgoal_channels=4, hidden=32, image_size=32,
+                       recurrent_hidden=12)  # fmt: skip
+
+
+def test_a_recurrent_actor_on_a_sequence_equals_its_steps_one_at_a_time(recurrent):
+    # the sequence holds two episodes (is_init at 0 and 3) and starts again mid-episode from its stored state
+    actor, steps = make_q_actor(recurrent), 6
+    image, subgoal = torch.rand(steps, 3, 32, 32), torch.rand(steps, 2)
+    is_init = torch.tensor([True, False, False, True, False, False])[:, None]
+    hidden, stepwise, stored = torch.zeros(1, 1, 12), [], []
+    for t in range(steps):
+        hidden = hidden * ~is_init[t]  # the primer's zeros at a reset
+        td = actor(TensorDict({"image": image[t : t + 1], "subgoal_features": subgoal[t : t + 1],
+                               "is_init": is_init[t : t + 1], "recurrent_state": hidden}, [1]))  # fmt: skip
+        stepwise.append(td["action_value"])
+        stored.append(hidden)
+        hidden = td["next", "recurrent_state"]
+    stepwise, stored = torch.cat(stepwise), torch.cat(stored)
+    assert not torch.allclose(stepwise[1], stepwise[4])  # the hidden state changes the Q-values
+    for start in (0, 1, 4):
+        sequence = TensorDict({"image": image[start:], "subgoal_features": subgoal[start:], "is_init": is_init[start:],
+                               "recurrent_state": stored[start:]}, [steps - start]).unsqueeze(0)  # fmt: skip
+        with set_recurrent_mode(True):
+            actor(sequence)
+        torch.testing.assert_close(sequence["action_value"][0], stepwise[start:])
+
+
+def test_a_recurrent_network_has_no_q_values_without_its_hidden_state(recurrent):
+    features = recurrent.features(torch.rand(2, 3, 32, 32), torch.rand(2, 2))
+    with pytest.raises(TypeError, match="hidden state"):
+        recurrent.q_values(features)
+
+
+def test_the_env_carries_a_recurrent_actors_hidden_state_and_resets_it(recurrent):
+    env = make_env({"layout": ["living_room"], "image_size": 32, "max_steps": 12, "clutter": {"max_count": 0}})
+    assert carry_recurrent_state(env, make_q_actor(NavQNetwork(3, image_size=32))) is env  # one-frame: unchanged
+    actor = make_q_actor(recurrent)
+    env = carry_recurrent_state(env, actor)
+    env.set_seed(0)
+    with torch.no_grad():
+        first, second = env.rollout(4, actor), env.rollout(4, actor)
+    for rollout in (first, second):
+        assert rollout["is_init"].squeeze(-1).tolist() == [True, False, False, False]
+        assert not rollout["recurrent_state"][0].any() and rollout["recurrent_state"][1:].abs().sum(-1).gt(0).all()
+        torch.testing.assert_close(rollout["recurrent_state"][1:], rollout["next", "recurrent_state"][:-1])
