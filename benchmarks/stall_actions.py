@@ -22,6 +22,7 @@ from omegaconf import OmegaConf
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import rollout_episode, stalled, trajectory_poses
+from abn_torchrl.modules import carry_recurrent_state
 
 ACTION_LETTERS = "FLR"
 
@@ -39,6 +40,7 @@ def main() -> None:
         if column["column"] == "real":
             continue
         env = make_env(OmegaConf.to_container(OmegaConf.merge(cfg.env, {"layout": column["layouts"]}), resolve=True))
+        env = carry_recurrent_state(env, policy)
         stalls = [t for t in column["trials_detail"] if t.get("stalled")][: args.per_column]
         print(f"{column['column']}: {column['stalled_timeouts']} of {column['timeouts']} time-outs stalled")
         for trial in stalls:

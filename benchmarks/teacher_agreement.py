@@ -19,6 +19,7 @@ from omegaconf import OmegaConf
 
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.envs.evaluation import rollout_episode
+from abn_torchrl.modules import recurrent_state_transforms
 from abn_torchrl.train_dqn import TEACHER_KEY, make_training_env
 
 ACTION_LETTERS = "FLR"
@@ -36,7 +37,8 @@ def main() -> None:
 
     policy, cfg = load_dqn(args.checkpoint)
     env = make_training_env(OmegaConf.to_container(cfg.env, resolve=True), teacher_labels=True, seed=0,
-                            forward_tolerance_m=args.forward_tolerance)  # fmt: skip
+                            forward_tolerance_m=args.forward_tolerance,
+                            recurrent_state=tuple(recurrent_state_transforms(policy)))  # fmt: skip
     actions, labels = [], []
     for seed in range(args.first_seed, args.first_seed + args.episodes):
         with torch.no_grad():
