@@ -53,6 +53,7 @@ from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.modules import (
     IMAGE_KEY,
     RECURRENT_STATE_KEY,
+    REPLAYED_HIDDEN_OUT_KEY,
     SUBGOAL_KEY,
     carry_recurrent_state,
     make_q_actor,
@@ -232,12 +233,14 @@ class Learner:
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
-        self.actor = make_q_actor(build_network(cfg))
-        self.recurrent = bool(cfg.model.recurrent_hidden)
+        network = build_network(cfg)
+        self.actor, self.recurrent = make_q_actor(network), bool(cfg.model.recurrent_hidden)
         self.egreedy = EGreedyModule(Categorical(len(ACTION_NAMES)), eps_init=t.eps_init, eps_end=t.eps_end,
                                      annealing_num_steps=t.eps_frames)  # fmt: skip
         self.explore = TensorDictSequential(self.actor, self.egreedy)
-        self.loss = DQNLoss(self.actor, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn,
+        # a recurrent network's loss: the same modules, the GRU's state out of the replayed "next" (make_q_actor)
+        valued = make_q_actor(network, hidden_out_key=REPLAYED_HIDDEN_OUT_KEY) if self.recurrent else self.actor
+        self.loss = DQNLoss(valued, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn,
                             action_space="categorical")  # fmt: skip
         self.loss.make_value_estimator(gamma=t.gamma)
         self.sequence = (t.sequence_length, t.sequence_warmup) if self.recurrent else None

@@ -11,6 +11,8 @@ import pytest
 import torch
 import yaml
 from omegaconf import OmegaConf
+from torchrl.envs.utils import step_mdp
+from torchrl.modules import set_recurrent_mode
 
 from abn_torchrl.agents import load_dqn, load_dqn_network, load_one_frame_dqn, stored_config
 from abn_torchrl.app import check_config
@@ -418,6 +420,14 @@ def test_a_recurrent_learner_replays_one_workers_steps_as_sequences_from_their_s
         torch.testing.assert_close(flat["next", "recurrent_state"][t], rollout["next", "recurrent_state"][last])
         torch.testing.assert_close(flat["next", "image"][t], rollout["next", "image"][last], atol=0.5 / 255 + 1e-6,
                                    rtol=0)  # fmt: skip
+    # the loss's two passes, as DQNLoss makes them, give the Q-values the acting network computed at collection:
+    # the online one from the stored states, the target's over the next observations from the stored next states
+    with torch.no_grad(), set_recurrent_mode(True):
+        online = learner.loss.value_network(stored.clone(False))
+        following = learner.loss.value_network(step_mdp(online, keep_other=False))
+    torch.testing.assert_close(online["action_value"].reshape(-1, 3), rollout["action_value"][:32])
+    ahead = [t for t in range(32) if not done[t : t + 3].any()]  # windows that end 3 steps on
+    torch.testing.assert_close(following["action_value"].reshape(-1, 3)[ahead], rollout["action_value"][3:35][ahead])
     assert learner.buffer.sample().shape == (2, 8)  # batch_size 16 = 2 sequences of 8
     gru = learner.actor[1].gru
     before = gru.weight_hh_l0.detach().clone()

@@ -13,6 +13,7 @@ from abn_torchrl.modules.attention_branch import (
 from abn_torchrl.modules.q_network import (
     IMAGE_KEY,
     RECURRENT_STATE_KEY,
+    REPLAYED_HIDDEN_OUT_KEY,
     SUBGOAL_KEY,
     NavQNetwork,
     SubgoalMaps,
@@ -27,6 +28,7 @@ __all__ = [
     "IMAGE_KEY",
     "MAP_VARIANTS",
     "RECURRENT_STATE_KEY",
+    "REPLAYED_HIDDEN_OUT_KEY",
     "SUBGOAL_KEY",
     "AttentionBranch",
     "ExplainedQNetwork",

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 
 import torch
 from tensordict.nn import TensorDictModule, TensorDictSequential
+from tensordict.utils import NestedKey
 from torch import nn
 from torchrl.data import Categorical
 from torchrl.envs import EnvBase, InitTracker, Transform, TransformedEnv
@@ -14,6 +15,7 @@ from torchrl.modules.utils import get_primers_from_module
 
 IMAGE_KEY, SUBGOAL_KEY = "image", "subgoal_features"
 RECURRENT_STATE_KEY = "recurrent_state"  # the GRU's hidden state, carried by the env (InitTracker + primer)
+REPLAYED_HIDDEN_OUT_KEY = "replayed_recurrent_state"  # where a loss's pass over sequences puts the GRU's state
 
 
 class SubgoalMaps(nn.Module):
@@ -129,23 +131,25 @@ class NavQNetwork(nn.Module):
         return self._head(self.features(image, subgoal))
 
 
-def make_q_actor(network: NavQNetwork, n_actions: int = 3) -> QValueActor | TensorDictSequential:
+def make_q_actor(
+    network: NavQNetwork, n_actions: int = 3, hidden_out_key: NestedKey = ("next", RECURRENT_STATE_KEY)
+) -> QValueActor | TensorDictSequential:
     """The torchrl actor: reads ``image`` and ``subgoal_features``, writes ``action_value``,
     ``chosen_action_value`` and the greedy ``action`` (a ``Categorical(n_actions)``).
 
-    A recurrent network's actor also reads ``recurrent_state`` and ``is_init`` and writes
-    ``("next", "recurrent_state")``: one step at a time by default, a (B, T) batch of sequences under
-    torchrl's ``set_recurrent_mode(True)``. Its env needs :func:`carry_recurrent_state`."""
+    A recurrent network's actor also reads ``recurrent_state`` and ``is_init`` and writes the GRU's new state
+    to ``hidden_out_key``: one step at a time by default, a (B, T) batch of sequences under torchrl's
+    ``set_recurrent_mode(True)``. Its env needs :func:`carry_recurrent_state`. A loss over replayed sequences
+    takes another ``hidden_out_key`` (:data:`REPLAYED_HIDDEN_OUT_KEY`): in recurrent mode the GRU writes zeros
+    but at each sequence's end, which must not replace the stored ``("next", "recurrent_state")`` that the
+    target's pass starts from."""
     spec = Categorical(n_actions)
     if not network.recurrent_hidden:
         return QValueActor(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], spec=spec)
+    gru_keys = {"in_keys": ["embed", RECURRENT_STATE_KEY, "is_init"], "out_keys": ["embed_out", hidden_out_key]}
     return TensorDictSequential(
         TensorDictModule(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=["embed"]),
-        GRUModule(
-            gru=network.core,
-            in_keys=["embed", RECURRENT_STATE_KEY, "is_init"],
-            out_keys=["embed_out", ("next", RECURRENT_STATE_KEY)],
-        ),  # fmt: skip
+        GRUModule(gru=network.core, **gru_keys),
         TensorDictModule(network.out, in_keys=["embed_out"], out_keys=["action_value"]),
         QValueModule(spec=spec),
     )
