@@ -95,18 +95,23 @@ class NavQNetwork(nn.Module):
         with torch.no_grad():
             self.feature_size = tuple(self.trunk(torch.zeros(1, in_channels, image_size, image_size)).shape[-2:])
         self.recurrent_hidden = recurrent_hidden
-        last_in = recurrent_hidden or hidden
-        last = DuelingLinear(last_in, n_actions) if dueling else nn.Linear(last_in, n_actions)
-        self.head = nn.Sequential(
+        hidden_layers = [
             nn.Conv2d(self.feature_channels, previous, 3, padding=1),
             nn.ReLU(),
             nn.Flatten(),
             nn.Linear(previous * self.feature_size[0] * self.feature_size[1], hidden),
             nn.ReLU(),
-            *([] if recurrent_hidden else [last]),
-        )
+        ]
+
+        def last(width: int) -> nn.Module:  # built after the layers before it: the seeded initialisation stays
+            return DuelingLinear(width, n_actions) if dueling else nn.Linear(width, n_actions)
+
         if recurrent_hidden:
-            self.core, self.out = nn.GRU(hidden, recurrent_hidden, batch_first=True), last
+            self.head = nn.Sequential(*hidden_layers)
+            self.core = nn.GRU(hidden, recurrent_hidden, batch_first=True)
+            self.out = last(recurrent_hidden)
+        else:
+            self.head = nn.Sequential(*hidden_layers, last(hidden))
 
     def features(self, image: torch.Tensor, subgoal: torch.Tensor) -> torch.Tensor:
         """Conv features concatenated with the sub-goal maps, (..., feature_channels, h, w)."""
