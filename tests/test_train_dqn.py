@@ -21,6 +21,7 @@ from abn_torchrl.config import ConfigError
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
 from abn_torchrl.evaluate import evaluate_policy
+from abn_torchrl.explain.__main__ import validate as validate_explain
 from abn_torchrl.export import describe_training
 from abn_torchrl.modules import recurrent_state_transforms
 from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, make_training_env, train, unpack_images, validate
@@ -452,8 +453,11 @@ def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose
     assert probed["trials_detail"] == plain["trials_detail"]
     card = "\n".join(describe_training(load_checkpoint(tmp_path, "dqn")))
     assert "a GRU of 16 units" in card and "sequences of 8 steps" in card
-    with pytest.raises(CheckpointError, match="recurrent DQN"):
+    with pytest.raises(CheckpointError, match="recurrent DQN"):  # what distill and real_demo load
         load_one_frame_dqn(tmp_path / "checkpoints" / "dqn.pt")
+    explain = compose_config("explain", [f"runs.seed0.dqn={tmp_path / 'checkpoints' / 'dqn.pt'}"])
+    with pytest.raises(ConfigError, match="runs.seed0.dqn: .* is a recurrent DQN"):
+        check_config(explain, validate_explain)
 
 
 @pytest.mark.parametrize(

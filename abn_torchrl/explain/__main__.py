@@ -30,6 +30,9 @@ def validate(cfg: DictConfig) -> None:
             state = checked_load(f"runs.{name}.{key}", load_checkpoint, run[key], kind)
             if kind == "dqn":
                 inputs[name] = (state["config"]["env"]["input"], state["config"]["env"]["image_size"])
+                if state["config"].get("model", {}).get("recurrent_hidden"):
+                    raise ConfigError(f"runs.{name}.dqn: {run.dqn} is a recurrent DQN; the attention branch and the "
+                                      "explanation scores read one-frame networks")  # fmt: skip
     if len(set(inputs.values())) > 1:
         raise ConfigError(f"runs must share one input type and image size to be pooled, got {inputs}")
 
