@@ -38,6 +38,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
         subgoal_scalars=subgoal_scalars(env_config, transform),
         dueling=cfg.model.dueling,
         recurrent_hidden=cfg.model.recurrent_hidden,
+        recurrent_skip=cfg.model.recurrent_skip,
     )
 
 
@@ -45,7 +46,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 # (``train.save_replay`` changes no behaviour: the default, so that a resumed old run saves its buffer from then on).
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0},
-    "model": {"dueling": False, "recurrent_hidden": 0},
+    "model": {"dueling": False, "recurrent_hidden": 0, "recurrent_skip": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True, "td_weight": 1.0,
               "select_last": False, "sequence_length": 16, "sequence_warmup": 4,

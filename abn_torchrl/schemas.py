@@ -268,6 +268,7 @@ class ModelConfig:
     subgoal_channels: int = MISSING
     hidden: int = MISSING
     recurrent_hidden: int = MISSING
+    recurrent_skip: bool = MISSING
     dueling: bool = MISSING
 
     def __post_init__(self) -> None:

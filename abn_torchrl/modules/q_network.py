@@ -64,6 +64,9 @@ class NavQNetwork(nn.Module):
         recurrent_hidden: > 0: a GRU of this many units between the head's hidden layer and its last layer
             (DRQN, Hausknecht & Stone 2015): ``head`` then ends at the hidden layer, ``core`` is the GRU and
             ``out`` the last layer, and :func:`make_q_actor` wires them with torchrl's ``GRUModule``.
+        recurrent_skip: the last layer also reads the hidden layer the GRU reads (a skip past it), so the
+            one-frame path stays and the GRU adds to it; without it the Q-values come from the GRU's output
+            alone, bounded to [-1, 1] per unit.
 
     Examples:
         >>> net = NavQNetwork(in_channels=3)
@@ -82,6 +85,7 @@ class NavQNetwork(nn.Module):
         subgoal_scalars: int = 2,
         dueling: bool = False,
         recurrent_hidden: int = 0,
+        recurrent_skip: bool = False,
     ) -> None:
         super().__init__()
         layers, previous = [], in_channels
@@ -94,7 +98,7 @@ class NavQNetwork(nn.Module):
         self.feature_channels = previous + subgoal_channels
         with torch.no_grad():
             self.feature_size = tuple(self.trunk(torch.zeros(1, in_channels, image_size, image_size)).shape[-2:])
-        self.recurrent_hidden = recurrent_hidden
+        self.recurrent_hidden, self.recurrent_skip = recurrent_hidden, recurrent_skip
         hidden_layers = [
             nn.Conv2d(self.feature_channels, previous, 3, padding=1),
             nn.ReLU(),
@@ -109,7 +113,7 @@ class NavQNetwork(nn.Module):
         if recurrent_hidden:
             self.head = nn.Sequential(*hidden_layers)
             self.core = nn.GRU(hidden, recurrent_hidden, batch_first=True)
-            self.out = last(recurrent_hidden)
+            self.out = last(recurrent_hidden + hidden * recurrent_skip)
         else:
             self.head = nn.Sequential(*hidden_layers, last(hidden))
 
@@ -135,6 +139,10 @@ class NavQNetwork(nn.Module):
         """Q-values; for a recurrent network the head's hidden layer, the GRU's input."""
         return self._head(self.features(image, subgoal))
 
+    def q_from_memory(self, embed: torch.Tensor, memory: torch.Tensor) -> torch.Tensor:
+        """A recurrent network's Q-values from the head's hidden layer ``embed`` and the GRU's output ``memory``."""
+        return self.out(torch.cat([embed, memory], dim=-1) if self.recurrent_skip else memory)
+
 
 def make_q_actor(
     network: NavQNetwork, n_actions: int = 3, hidden_out_key: NestedKey = ("next", RECURRENT_STATE_KEY)
@@ -155,7 +163,7 @@ def make_q_actor(
     return TensorDictSequential(
         TensorDictModule(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=["embed"]),
         GRUModule(gru=network.core, **gru_keys),
-        TensorDictModule(network.out, in_keys=["embed_out"], out_keys=["action_value"]),
+        TensorDictModule(network.q_from_memory, in_keys=["embed", "embed_out"], out_keys=["action_value"]),
         QValueModule(spec=spec),
     )
 

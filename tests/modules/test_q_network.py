@@ -73,11 +73,11 @@ def test_the_dueling_head_is_value_plus_centred_advantage():
     torch.testing.assert_close(net.q_values(features).mean(-1, keepdim=True), dueling.value(hidden))
 
 
-@pytest.fixture
-def recurrent() -> NavQNetwork:
+@pytest.fixture(params=[False, True], ids=["gru_alone", "skip"])
+def recurrent(request) -> NavQNetwork:
     torch.manual_seed(0)
     return NavQNetwork(in_channels=3, channels=(8, 16, 16), subgoal_channels=4, hidden=32, image_size=32,
-                       recurrent_hidden=12)  # fmt: skip
+                       recurrent_hidden=12, recurrent_skip=request.param)  # fmt: skip
 
 
 def test_a_recurrent_actor_on_a_sequence_equals_its_steps_one_at_a_time(recurrent):
@@ -101,6 +101,18 @@ def test_a_recurrent_actor_on_a_sequence_equals_its_steps_one_at_a_time(recurren
         with set_recurrent_mode(True):
             actor(sequence)
         torch.testing.assert_close(sequence["action_value"][0], stepwise[start:])
+
+
+def test_the_skip_gives_the_last_layer_the_gru_input_beside_its_output(recurrent):
+    embed, memory = torch.rand(4, 32), torch.rand(4, 12)
+    if recurrent.recurrent_skip:
+        assert recurrent.out.in_features == 44
+        torch.testing.assert_close(
+            recurrent.q_from_memory(embed, memory), recurrent.out(torch.cat([embed, memory], -1))
+        )
+    else:
+        assert recurrent.out.in_features == 12
+        torch.testing.assert_close(recurrent.q_from_memory(embed, memory), recurrent.out(memory))
 
 
 def test_a_recurrent_network_has_no_q_values_without_its_hidden_state(recurrent):
