@@ -437,7 +437,9 @@ def test_a_recurrent_learner_replays_one_workers_steps_as_sequences_from_their_s
 
 
 def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose_config, tmp_path, capsys):
-    first = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=128", "train.num_workers=1"])
+    # a spawned worker first (its policy is rebuilt there from meta-device weights), then in-process
+    first = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=128", "train.num_workers=1",
+                                         "train.collector=multiasync"])  # fmt: skip
     check_config(first, validate)
     train(first, tmp_path)
     second = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=192", "train.num_workers=1"])

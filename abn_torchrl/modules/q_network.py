@@ -45,6 +45,17 @@ class DuelingLinear(nn.Module):
         return self.value(hidden) + advantage - advantage.mean(-1, keepdim=True)
 
 
+class SkipReadout(nn.Module):
+    """A recurrent network's last layer on the GRU's output and, beside it, the hidden layer the GRU reads."""
+
+    def __init__(self, last: nn.Module) -> None:
+        super().__init__()
+        self.last = last
+
+    def forward(self, embed: torch.Tensor, memory: torch.Tensor) -> torch.Tensor:
+        return self.last(torch.cat([embed, memory], dim=-1))
+
+
 class NavQNetwork(nn.Module):
     """Q(image, sub-goal) for the three navigation actions.
 
@@ -113,7 +124,7 @@ class NavQNetwork(nn.Module):
         if recurrent_hidden:
             self.head = nn.Sequential(*hidden_layers)
             self.core = nn.GRU(hidden, recurrent_hidden, batch_first=True)
-            self.out = last(recurrent_hidden + hidden * recurrent_skip)
+            self.out = SkipReadout(last(recurrent_hidden + hidden)) if recurrent_skip else last(recurrent_hidden)
         else:
             self.head = nn.Sequential(*hidden_layers, last(hidden))
 
@@ -139,10 +150,6 @@ class NavQNetwork(nn.Module):
         """Q-values; for a recurrent network the head's hidden layer, the GRU's input."""
         return self._head(self.features(image, subgoal))
 
-    def q_from_memory(self, embed: torch.Tensor, memory: torch.Tensor) -> torch.Tensor:
-        """A recurrent network's Q-values from the head's hidden layer ``embed`` and the GRU's output ``memory``."""
-        return self.out(torch.cat([embed, memory], dim=-1) if self.recurrent_skip else memory)
-
 
 def make_q_actor(
     network: NavQNetwork, n_actions: int = 3, hidden_out_key: NestedKey = ("next", RECURRENT_STATE_KEY)
@@ -163,7 +170,11 @@ def make_q_actor(
     return TensorDictSequential(
         TensorDictModule(network, in_keys=[IMAGE_KEY, SUBGOAL_KEY], out_keys=["embed"]),
         GRUModule(gru=network.core, **gru_keys),
-        TensorDictModule(network.q_from_memory, in_keys=["embed", "embed_out"], out_keys=["action_value"]),
+        TensorDictModule(
+            network.out,
+            in_keys=["embed", "embed_out"] if network.recurrent_skip else ["embed_out"],
+            out_keys=["action_value"],
+        ),  # fmt: skip
         QValueModule(spec=spec),
     )
 

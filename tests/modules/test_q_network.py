@@ -104,15 +104,13 @@ def test_a_recurrent_actor_on_a_sequence_equals_its_steps_one_at_a_time(recurren
 
 
 def test_the_skip_gives_the_last_layer_the_gru_input_beside_its_output(recurrent):
-    embed, memory = torch.rand(4, 32), torch.rand(4, 12)
-    if recurrent.recurrent_skip:
-        assert recurrent.out.in_features == 44
-        torch.testing.assert_close(
-            recurrent.q_from_memory(embed, memory), recurrent.out(torch.cat([embed, memory], -1))
-        )
-    else:
-        assert recurrent.out.in_features == 12
-        torch.testing.assert_close(recurrent.q_from_memory(embed, memory), recurrent.out(memory))
+    td = TensorDict({"image": torch.rand(4, 3, 32, 32), "subgoal_features": torch.rand(4, 2),
+                     "is_init": torch.ones(4, 1, dtype=torch.bool)}, [4])  # fmt: skip
+    make_q_actor(recurrent)(td)
+    last = recurrent.out.last if recurrent.recurrent_skip else recurrent.out
+    read = torch.cat([td["embed"], td["embed_out"]], -1) if recurrent.recurrent_skip else td["embed_out"]
+    assert last.in_features == (32 + 12 if recurrent.recurrent_skip else 12)
+    torch.testing.assert_close(td["action_value"], last(read))
 
 
 def test_a_recurrent_network_has_no_q_values_without_its_hidden_state(recurrent):
