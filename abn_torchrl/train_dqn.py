@@ -275,6 +275,7 @@ class Learner:
 
     @property
     def stored_transitions(self) -> int:
+        """Transitions in the replay buffer (a recurrent network's holds sequences of them)."""
         return len(self.buffer) * self.per_item
 
     def teacher_weight(self, frames: int) -> float:

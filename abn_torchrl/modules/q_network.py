@@ -174,7 +174,7 @@ def make_q_actor(
             network.out,
             in_keys=["embed", "embed_out"] if network.recurrent_skip else ["embed_out"],
             out_keys=["action_value"],
-        ),  # fmt: skip
+        ),
         QValueModule(spec=spec),
     )
 
