@@ -437,12 +437,12 @@ def test_a_recurrent_learner_replays_one_workers_steps_as_sequences_from_their_s
 
 
 def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose_config, tmp_path, capsys):
-    # a spawned worker first (its policy is rebuilt there from meta-device weights), then in-process
-    first = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=128", "train.num_workers=1",
-                                         "train.collector=multiasync"])  # fmt: skip
+    # a spawned worker first (its policy is rebuilt there from meta-device weights), then in-process; with the skip
+    recurrent = [*TINY, *RECURRENT, "model.recurrent_skip=true", "train.num_workers=1"]
+    first = compose_config("train_dqn", [*recurrent, "train.frames=128", "train.collector=multiasync"])
     check_config(first, validate)
     train(first, tmp_path)
-    second = compose_config("train_dqn", [*TINY, *RECURRENT, "train.frames=192", "train.num_workers=1"])
+    second = compose_config("train_dqn", [*recurrent, "train.frames=192"])
     summary = train(second, tmp_path)
     assert "replay buffer restored: 128 transitions" in capsys.readouterr().out
     assert summary["frames"] == 192 and summary["updates"] > 0

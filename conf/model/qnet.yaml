@@ -8,6 +8,6 @@ subgoal_channels: 8
 hidden: 128
 recurrent_hidden: 0        # > 0: a GRU of this many units before the last layer (DRQN, Hausknecht & Stone 2015), trained on
                            # replayed sequences (train.sequence_length); 0: the paper's one-frame network
-recurrent_skip: true       # the last layer reads the GRU's output and the hidden layer before it (false: the GRU's
-                           # output alone, bounded to [-1, 1] per unit: v41, docs/dqn.md)
+recurrent_skip: false      # true: the last layer also reads the hidden layer the GRU reads (v42); false: the GRU's
+                           # output alone, as DRQN (v41, the recurrent run that learned; docs/dqn.md)
 dueling: false             # true: the head ends in value and advantage streams, Q = V + A - mean(A) (Wang et al. 2016)
