@@ -26,8 +26,8 @@ from abn_torchrl.train_dqn import Learner, make_training_env
 from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 RECIPE = ["preset=clutter", "env.obstacle_memory=24", "model.subgoal_channels=16", "env.stall_meter=32"]
-VARIANTS = {"one frame (v25)": [], "recurrent, skip (v42)": ["model.recurrent_hidden=128", "train.sequence_length=8",
-                                                             "train.sequence_warmup=2"]}  # fmt: skip
+VARIANTS = {"one frame (v25)": [], "recurrent (v41)": ["model.recurrent_hidden=128", "train.sequence_length=8",
+                                                       "train.sequence_warmup=2"]}  # fmt: skip
 
 
 def filled_learner(overrides: list[str], steps: int) -> Learner:
