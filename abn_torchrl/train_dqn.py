@@ -251,7 +251,7 @@ class Learner:
         else:
             self.target = SoftUpdate(self.loss, tau=t.soft_update_tau)
         self.optimizer = torch.optim.Adam(self.loss.parameters(), lr=t.lr)
-        self.per_item = per_item = t.sequence_length if self.recurrent else 1  # transitions per stored item
+        self.per_item = per_item = self.sequence[0] if self.sequence else 1  # transitions per stored item
         storage = LazyTensorStorage(t.buffer_size // per_item)
         self.prioritized = t.prioritized_replay
         sampler = ProportionalSampler(t.buffer_size, t.priority_alpha, t.priority_beta) if self.prioritized else None

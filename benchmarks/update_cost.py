@@ -39,7 +39,7 @@ def filled_learner(overrides: list[str], steps: int) -> Learner:
     env = make_training_env(dict(cfg.env), seed=0, recurrent_state=tuple(recurrent_state_transforms(learner.actor)))
     with torch.no_grad():
         rollout: TensorDictBase = env.rollout(steps, learner.explore, break_when_any_done=False)
-    rollout[TRAJ_KEY] = rollout["is_init"].squeeze(-1).cumsum(0) if "is_init" in rollout else torch.zeros(steps)
+    rollout[TRAJ_KEY] = torch.zeros(steps, dtype=torch.long)  # one stream: n-step windows stop at a done
     learner.store(rollout.unsqueeze(0))
     env.close()
     return learner
