@@ -50,6 +50,7 @@ def tiny_segnet(tmp_path_factory):
     return run_dir / "checkpoints" / "segnet.pt"
 
 
+@pytest.mark.slow
 def test_seen_unseen_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_path):
     result = evaluate(
         f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}",

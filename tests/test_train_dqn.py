@@ -436,6 +436,7 @@ def test_a_recurrent_learner_replays_one_workers_steps_as_sequences_from_their_s
     assert not torch.equal(before, gru.weight_hh_l0)  # the loss reaches the recurrent weights
 
 
+@pytest.mark.slow
 def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose_config, tmp_path, capsys):
     # a spawned worker first (its policy is rebuilt there from meta-device weights), then in-process; with the skip
     recurrent = [*TINY, *RECURRENT, "model.recurrent_skip=true", "train.num_workers=1"]

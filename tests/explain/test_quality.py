@@ -40,6 +40,7 @@ def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
             f"+runs.b.dqn={tiny_dqn_run}", f"+runs.b.branch={branch}"]  # fmt: skip
 
 
+@pytest.mark.slow
 def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_dqn_run, tiny_distill_run, tmp_path):
     cfg = compose_config("explain", runs(tiny_dqn_run, tiny_distill_run) + SMALL)
     check_config(cfg, validate)
