@@ -60,6 +60,10 @@ def describe_training(state: dict) -> list[str]:
         lines += [f"- recurrent: a GRU of {recurrent} units (`model.recurrent_hidden`), trained on replayed sequences "
                   f"of {train['sequence_length']} steps from their stored hidden state, the first "
                   f"{train['sequence_warmup']} without loss"]  # fmt: skip
+    elif train.get("sequence_replay"):
+        lines += [f"- one frame trained on replayed sequences of {train['sequence_length']} consecutive steps, the "
+                  f"first {train['sequence_warmup']} without loss (`train.sequence_replay`, the recurrent recipe's "
+                  "batches without its GRU)"]  # fmt: skip
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 

@@ -126,6 +126,7 @@ class TrainConfig:
     learning_starts: int = MISSING
     sequence_length: int = MISSING
     sequence_warmup: int = MISSING
+    sequence_replay: bool = MISSING
     updates_per_batch: int = MISSING
     lr: float = MISSING
     gamma: float = MISSING

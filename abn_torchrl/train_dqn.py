@@ -104,15 +104,16 @@ def validate(cfg: DictConfig) -> None:
     if last_eval_seed > cfg.seeds.navigation:
         raise ConfigError(f"eval_seed ({cfg.eval_seed}): the periodic evaluation and the final selection run episodes "
                           f"up to {last_eval_seed}, into seeds.navigation ({cfg.seeds.navigation})")  # fmt: skip
-    if cfg.model.recurrent_hidden:
-        check_recurrent(t)
+    if cfg.model.recurrent_hidden or t.sequence_replay:
+        check_sequences(t)
 
 
-def check_recurrent(t: DictConfig) -> None:
-    """A recurrent network replays whole sequences of one worker's consecutive steps, through DQNLoss alone."""
+def check_sequences(t: DictConfig) -> None:
+    """A recurrent network (or ``train.sequence_replay``) replays whole sequences of one worker's consecutive steps,
+    through DQNLoss alone."""
     if t.batch_size % t.sequence_length:
         raise ConfigError(f"train.batch_size ({t.batch_size}) must be a multiple of train.sequence_length "
-                          f"({t.sequence_length}): a recurrent network's batches are whole sequences")  # fmt: skip
+                          f"({t.sequence_length}): batches of replayed sequences are whole sequences")  # fmt: skip
     if t.frames_per_batch // t.num_workers < t.sequence_length:
         raise ConfigError(f"train.frames_per_batch / train.num_workers ({t.frames_per_batch // t.num_workers}) must "
                           f"be at least train.sequence_length ({t.sequence_length}): sequences are cut from each "
@@ -120,8 +121,8 @@ def check_recurrent(t: DictConfig) -> None:
     for key, on in (("prioritized_replay", t.prioritized_replay), ("demos.frames", t.demos.frames),
                     ("teacher_labels.weight", t.teacher_labels.weight)):  # fmt: skip
         if on:
-            raise ConfigError(f"train.{key}: not implemented for a recurrent network (model.recurrent_hidden > 0); "
-                              "it trains on the TD loss over replayed sequences")  # fmt: skip
+            raise ConfigError(f"train.{key}: not implemented for replayed sequences (model.recurrent_hidden > 0 or "
+                              "train.sequence_replay); they train on the TD loss alone")  # fmt: skip
 
 
 def make_training_env(env_cfg: dict, torch_threads: int = 1, stall_limit: int = 0, stall_penalty: float = 0.0,
@@ -229,7 +230,7 @@ class Learner:
     transitions from it (0: none; they serve the pre-training only), and those also get the large-margin loss
     on the teacher's actions. A recurrent network (``model.recurrent_hidden``) stores and replays sequences of
     ``train.sequence_length`` transitions (:func:`~abn_torchrl.data.as_sequences`) and takes the loss over
-    their time dim, without their warm-up steps."""
+    their time dim, without their warm-up steps; ``train.sequence_replay`` does the same for a one-frame network."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
@@ -243,8 +244,8 @@ class Learner:
         self.loss = DQNLoss(valued, loss_function=t.loss, delay_value=True, double_dqn=t.double_dqn,
                             action_space="categorical")  # fmt: skip
         self.loss.make_value_estimator(gamma=t.gamma)
-        self.sequence = (t.sequence_length, t.sequence_warmup) if self.recurrent else None
-        if self.recurrent:
+        self.sequence = (t.sequence_length, t.sequence_warmup) if self.recurrent or t.sequence_replay else None
+        if self.sequence:
             self.loss.loss_mask_key = LOSS_MASK_KEY
         if t.target_update == "hard":
             self.target = HardUpdate(self.loss, value_network_update_interval=t.target_update_interval)

@@ -436,6 +436,29 @@ def test_a_recurrent_learner_replays_one_workers_steps_as_sequences_from_their_s
     assert not torch.equal(before, gru.weight_hh_l0)  # the loss reaches the recurrent weights
 
 
+def test_a_one_frame_network_on_replayed_sequences_takes_the_one_frame_loss_without_the_warm_up_steps(compose_config):
+    torch.manual_seed(0)
+    cfg = compose_config("train_dqn", [*TINY, "train.sequence_replay=true", "train.sequence_length=8",
+                                       "train.sequence_warmup=2", "train.n_steps=3", "env.max_steps=12"])  # fmt: skip
+    learner = Learner(cfg)
+    with torch.no_grad():
+        rollout = make_training_env(dict(cfg.env), seed=0).rollout(35, learner.explore, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = rollout["next", "done"].squeeze(-1).roll(1).cumsum(0)
+    learner.store(rollout.unsqueeze(0))
+    assert learner.buffer.storage[:].shape == (4, 8) and learner.stored_transitions == 32
+    batch = unpack_images(learner.buffer.sample())
+    assert batch.shape == (2, 8) and "recurrent_state" not in batch.keys()
+    kept = batch["loss_mask"].reshape(-1)
+    assert kept.tolist() == ([False] * 2 + [True] * 6) * 2
+    with torch.no_grad():
+        on_sequences = learner.loss(batch.clone())["loss"]
+        on_transitions = learner.loss(batch.reshape(-1)[kept].clone())["loss"]  # the same 12 as a flat batch
+    torch.testing.assert_close(on_sequences, on_transitions)
+    card = "\n".join(describe_training({"config": OmegaConf.to_container(cfg), "frames": 0, "updates": 0,
+                                         "wall_time_s": 60.0}))  # fmt: skip
+    assert "replayed sequences of 8 consecutive steps" in card
+
+
 @pytest.mark.slow
 def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose_config, tmp_path, capsys):
     # a spawned worker first (its policy is rebuilt there from meta-device weights), then in-process; with the skip
@@ -468,8 +491,10 @@ def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose
     [
         (["train.batch_size=20"], "train.batch_size .* multiple of train.sequence_length"),
         (["train.frames_per_batch=8"], "train.frames_per_batch / train.num_workers"),
-        (["train.prioritized_replay=true"], "train.prioritized_replay: not implemented for a recurrent network"),
-        (["train.teacher_labels.weight=1"], "train.teacher_labels.weight: not implemented for a recurrent"),
+        (["train.prioritized_replay=true"], "train.prioritized_replay: not implemented for replayed sequences"),
+        (["train.teacher_labels.weight=1"], "train.teacher_labels.weight: not implemented for replayed sequences"),
+        (["model.recurrent_hidden=0", "train.sequence_replay=true", "train.prioritized_replay=true"],
+         "train.prioritized_replay: not implemented for replayed sequences"),
         (["train.sequence_warmup=8"], "train.sequence_warmup must be in"),
         (["model.recurrent_hidden=-1"], "model.recurrent_hidden must be 0"),
     ],

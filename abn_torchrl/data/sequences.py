@@ -1,4 +1,5 @@
-"""Replayed sequences for a recurrent Q-network (DRQN / R2D2): consecutive transitions of one worker stream."""
+"""Replayed sequences for a recurrent Q-network (DRQN / R2D2), or its one-frame control: consecutive transitions of
+one worker stream."""
 
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ def as_sequences(transitions: TensorDictBase, length: int, warmup: int) -> Tenso
     """
     n = transitions.shape[0] // length
     sequences = transitions[: n * length].reshape(n, length)
-    sequences.set(("next", "is_init"), sequences.get("is_init").clone())
+    if "is_init" in sequences.keys():  # a recurrent actor's; a one-frame actor stores no state
+        sequences.set(("next", "is_init"), sequences.get("is_init").clone())
     mask = torch.ones(n, length, dtype=torch.bool)
     mask[:, :warmup] = False
     sequences.set(LOSS_MASK_KEY, mask)

@@ -22,6 +22,8 @@ sequence_length: 16          # a recurrent network (model.recurrent_hidden > 0) 
                              # transitions of one worker, batch_size / sequence_length of them per batch, from the hidden
                              # state stored at collection (R2D2's stored state)
 sequence_warmup: 4           # of those, the first ones only warm the hidden state up: no loss on them (R2D2's burn-in)
+sequence_replay: false       # true: a one-frame network replays such sequences too (the recurrent recipe's batches
+                             # without its GRU: the control for what the GRU adds)
 updates_per_batch: 2         # optimiser steps per collected batch
 lr: 5.0e-4
 gamma: 0.99
