@@ -447,7 +447,7 @@ def test_a_one_frame_network_on_replayed_sequences_takes_the_one_frame_loss_with
     learner.store(rollout.unsqueeze(0))
     assert learner.buffer.storage[:].shape == (4, 8) and learner.stored_transitions == 32
     batch = unpack_images(learner.buffer.sample())
-    assert batch.shape == (2, 8) and "recurrent_state" not in batch.keys()
+    assert batch.shape == (2, 8) and "recurrent_state" not in batch
     kept = batch["loss_mask"].reshape(-1)
     assert kept.tolist() == ([False] * 2 + [True] * 6) * 2
     with torch.no_grad():
@@ -493,8 +493,10 @@ def test_a_recurrent_dqn_trains_resumes_with_its_sequences_and_evaluates(compose
         (["train.frames_per_batch=8"], "train.frames_per_batch / train.num_workers"),
         (["train.prioritized_replay=true"], "train.prioritized_replay: not implemented for replayed sequences"),
         (["train.teacher_labels.weight=1"], "train.teacher_labels.weight: not implemented for replayed sequences"),
-        (["model.recurrent_hidden=0", "train.sequence_replay=true", "train.prioritized_replay=true"],
-         "train.prioritized_replay: not implemented for replayed sequences"),
+        (
+            ["model.recurrent_hidden=0", "train.sequence_replay=true", "train.prioritized_replay=true"],
+            "train.prioritized_replay: not implemented for replayed sequences",
+        ),
         (["train.sequence_warmup=8"], "train.sequence_warmup must be in"),
         (["model.recurrent_hidden=-1"], "model.recurrent_hidden must be 0"),
     ],

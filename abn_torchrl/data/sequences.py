@@ -21,7 +21,7 @@ def as_sequences(transitions: TensorDictBase, length: int, warmup: int) -> Tenso
     """
     n = transitions.shape[0] // length
     sequences = transitions[: n * length].reshape(n, length)
-    if "is_init" in sequences.keys():  # a recurrent actor's; a one-frame actor stores no state
+    if "is_init" in sequences:  # a recurrent actor's; a one-frame actor stores no state
         sequences.set(("next", "is_init"), sequences.get("is_init").clone())
     mask = torch.ones(n, length, dtype=torch.bool)
     mask[:, :warmup] = False
