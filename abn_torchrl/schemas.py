@@ -492,6 +492,8 @@ class RewardsSchema:
     dist_scale: float = MISSING
     step: float = MISSING
     progress: str = MISSING
+    proximity: float = MISSING
+    proximity_m: float = MISSING
 
 
 @dataclass

@@ -31,13 +31,17 @@ class Rewards:
     """Reward terms. ``r_dist = dist_scale * (d_before - d_after)`` on forward steps, where d is the
     distance to the current sub-goal: Euclidean (``progress="euclidean"``, the paper's), or the
     shortest way round the obstacles of the true map, clutter included (``"geodesic"``, which the
-    agent never sees: it only shapes the reward); ``step`` is added on every step."""
+    agent never sees: it only shapes the reward); ``step`` is added on every step, and ``proximity`` x
+    ``max(0, 1 - gap / proximity_m)`` on every step that ends with a gap of less than ``proximity_m`` between the
+    robot and the true map's nearest obstacle, clutter included (0: off)."""
 
     goal: float = 30.0
     crash: float = -5.0
     dist_scale: float = 4.0
     step: float = 0.0
     progress: str = "euclidean"
+    proximity: float = 0.0
+    proximity_m: float = 0.15
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -45,6 +49,8 @@ class Rewards:
                 raise ValueError(f"rewards.{f.name} must be a number, got {getattr(self, f.name)!r}")
         if self.progress not in PROGRESS_MEASURES:
             raise ValueError(f"rewards.progress must be one of {list(PROGRESS_MEASURES)}, got {self.progress!r}")
+        if self.proximity_m <= 0:
+            raise ValueError(f"rewards.proximity_m must be > 0 (metres of gap), got {self.proximity_m}")
 
 
 @dataclass(frozen=True)
@@ -333,6 +339,9 @@ class HomeNavCore:
             self._pose[2] = _wrap_angle(self._pose[2] + turn)
         success = False
         if not collision:
+            if cfg.rewards.proximity:
+                gap = float(self._world.clearance(self._pose[None, :2])[0]) - cfg.robot_radius
+                reward += cfg.rewards.proximity * max(0.0, 1.0 - gap / cfg.rewards.proximity_m)
             success = math.dist(self._pose[:2], self.episode.goal) < cfg.goal_radius
             reward += cfg.rewards.goal * self.progress.update(self._pose[:2])
             if success:

@@ -38,6 +38,8 @@ rewards:
   dist_scale: 4.0            # r_dist = dist_scale * (d_before - d_after) on forward steps
   step: 0.0                  # added on every step
   progress: euclidean        # the d of r_dist: euclidean (the paper's) | geodesic (round the true map's obstacles, clutter included)
+  proximity: 0.0             # < 0: this x max(0, 1 - gap / proximity_m) on every step ending nearer an obstacle than proximity_m
+  proximity_m: 0.15          # the gap (robot to the true map's nearest obstacle, clutter included) where that starts
 jitter_m: 0.0                # per-episode furniture jitter (uniform +-), 0 = fixed layout
 jitter_deg: 0.0
 swap_prob: 0.0               # per-episode swap of same-kind furniture

@@ -132,6 +132,20 @@ def test_turns_change_heading_by_turn_angle_and_give_no_reward(tmp_path):
     assert -math.pi < angle <= math.pi
 
 
+def test_the_proximity_term_charges_every_step_that_ends_within_its_gap_of_an_obstacle(tmp_path):
+    # 0.23 m between the robot (radius 0.22 m) and the wall at x = 5, facing the goal's side of the room
+    layout = fixed_room(tmp_path, start=(4.55, 2.5, 180.0), goal=(1.0, 2.5))
+    env = HomeNavEnv(layout, seed=0, rewards={"proximity": -2.0, "proximity_m": 0.3}, **SMALL)
+    td = act(env, env.reset(), 1)  # a turn in place gives nothing but the proximity term
+    assert td["reward"].item() == pytest.approx(-2.0 * (1 - 0.23 / 0.3), abs=1e-5)
+    td = act(env, act(env, td, 2), 0)  # 0.25 m on, away from the wall: 0.48 m of gap, no charge
+    assert td["reward"].item() == pytest.approx(4.0 * 0.25, abs=1e-5)
+    plain = HomeNavEnv(layout, seed=0, **SMALL)
+    assert act(plain, plain.reset(), 1)["reward"].item() == 0.0  # off by default
+    with pytest.raises(ValueError, match="rewards.proximity_m must be > 0"):
+        HomeNavEnv(layout, rewards={"proximity": -1.0, "proximity_m": 0.0}, **SMALL)
+
+
 def test_episode_truncates_after_max_steps(tmp_path):
     env = HomeNavEnv(fixed_room(tmp_path, start=(2.5, 2.5, 0.0), goal=(0.6, 0.6)), max_steps=5, seed=0, **SMALL)
     td = env.reset()
