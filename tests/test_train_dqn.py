@@ -35,14 +35,14 @@ TINY = [
 ]  # fmt: skip
 
 
-@pytest.mark.parametrize("workers", [1, pytest.param(2, marks=pytest.mark.slow)])
-def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path, workers):
-    cfg = compose_config("train_dqn", [*TINY, "train.frames=192", f"train.num_workers={workers}"])
+def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path):
+    """In-process; a training with two spawned workers runs to its checkpoint in
+    ``tests/test_faults.py``'s dead-worker test."""
+    cfg = compose_config("train_dqn", [*TINY, "train.frames=192", "train.num_workers=1"])
     check_config(cfg, validate)
     summary = train(cfg, tmp_path)
     assert summary["frames"] == 192 and summary["updates"] > 0
     actor, saved_cfg = load_dqn(tmp_path / "checkpoints" / "dqn.pt")
-    assert saved_cfg.train.num_workers == workers
     saved = load_checkpoint(tmp_path, "dqn")["loss"]
     trained = {k.removeprefix("value_network_params."): v for k, v in saved.items() if k.startswith("value_network_")}
     loaded = dict(actor.named_parameters())
@@ -627,7 +627,8 @@ def test_learns_to_reach_a_goal_ahead_in_an_empty_room(compose_config, tmp_path)
 def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced_and_an_exited_worker_is_named(
     compose_config,
 ):
-    """The second part shares the first one's collector (two spawned workers take ~20 s to start): a weight
+    """The env in two spawned workers, each with its own scene: stacked batches of network inputs whose episodes
+    end and reset. The other parts share this collector (two spawned workers take ~20 s to start): a weight
     update to a worker that has exited fails at once naming it, where torchrl would wait its 60 s
     acknowledgement timeout for an answer that cannot come."""
     import os
@@ -656,14 +657,21 @@ def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced_and_an
     egreedy.step(1)  # epsilon -> 0
     with torch.no_grad():
         network.head[-1].bias.copy_(torch.tensor([0.0, 0.0, 1e6]))  # greedy action: always 2
-    next(batches)  # workers may have started this batch before the change: it proves nothing
+    before_sync = [next(batches)]  # workers may have started this batch before the change: it proves nothing
     unsynced = next(batches)
     sync_weights(collector)
-    next(batches)
-    after = next(batches)
+    after_sync = [next(batches), next(batches)]
+    after = after_sync[-1]
     assert unsynced["action"].unique().numel() > 1  # the learner's changes are not read in place
     assert egreedy.eps.item() == 0.0
     assert (after["action"] == 2).all()
+    batches_seen = [first, *before_sync, unsynced, *after_sync]
+    assert all(b.batch_size == (2, 20) and b["next", "image"].shape[-3:] == (3, 16, 16) for b in batches_seen)
+    images = torch.cat([b["image"].reshape(-1, 3, 16, 16) for b in batches_seen])
+    assert torch.allclose(images.sum(1), torch.ones(1))  # one-hot semantics in every frame of both workers
+    done = torch.stack([b["next", "done"].squeeze(-1) for b in batches_seen], 1).reshape(2, -1)
+    assert done.any(1).all()  # each worker's episodes ended (at most 40 steps of 120) and were reset
+    assert not torch.equal(first["image"][0], first["image"][1])  # two seeds: two different episodes
 
     os.kill(collector.procs[1].pid, signal.SIGKILL)
     collector.procs[1].join(timeout=10)

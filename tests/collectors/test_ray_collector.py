@@ -54,17 +54,17 @@ def test_ray_batches_have_the_multisync_structure_and_follow_the_weights(compose
     egreedy = EGreedyModule(actor.spec, eps_init=1.0, eps_end=0.0, annealing_num_steps=1)
     policy = TensorDictSequential(actor, egreedy)
     env_fn = partial(make_training_env, dict(cfg.env), 1)
-    seeds = [{"seed": 0}, {"seed": 1}]
+    seeds = [{"seed": 0}]  # one actor (each takes ~10 s to start); the training below runs two
 
     one_worker = Collector(env_fn(), policy, frames_per_batch=16, total_frames=16)  # a MultiSync worker's batch,
-    expected = torch.stack([next(iter(one_worker))] * 2)  # in this process: stacked as MultiSync stacks its 2
+    expected = torch.stack([next(iter(one_worker))])  # in this process: stacked as MultiSync stacks its workers'
     one_worker.shutdown()
 
-    ray_collector = make_collector("ray", env_fn, policy, seeds, frames_per_batch=32, total_frames=64,
+    ray_collector = make_collector("ray", env_fn, policy, seeds, frames_per_batch=16, total_frames=32,
                                    ray_cfg=LOCAL_RAY)  # fmt: skip
     batches = iter(ray_collector)
     first = next(batches)
-    assert first.batch_size == expected.batch_size == torch.Size([2, 16])
+    assert first.batch_size == expected.batch_size == torch.Size([1, 16])
     assert structure(first) == structure(expected)
     assert first["action"].unique().numel() > 1  # epsilon 1: random actions
     egreedy.step(1)  # epsilon -> 0

@@ -1,12 +1,12 @@
-"""The env inside torchrl collectors: one process and two spawned workers, each with its own scene."""
+"""The env inside a torchrl collector in this process (two spawned workers, each with its own scene, are checked
+in ``tests/test_train_dqn.py``'s weight-sync test, which pays their start-up once)."""
 
 from __future__ import annotations
 
 from functools import partial
 
-import pytest
 import torch
-from torchrl.collectors import Collector, MultiSyncCollector
+from torchrl.collectors import Collector
 from torchrl.envs.utils import RandomPolicy
 
 from abn_torchrl.envs import make_env
@@ -37,22 +37,3 @@ def test_in_process_collector_yields_network_inputs():
     assert batch["image"].shape == (50, 3, 16, 16)
     assert batch["next", "subgoal_features"].shape == (50, 2)
     assert batch["action"].dtype == torch.int64
-
-
-@pytest.mark.slow
-def test_two_worker_sync_collector_runs_and_episodes_reset():
-    env_fn = partial(make_env, CFG)
-    policy = RandomPolicy(env_fn().action_spec)
-    collector = MultiSyncCollector(
-        [env_fn, env_fn], policy, frames_per_batch=120, total_frames=-1, auto_register_policy_transforms=False
-    )
-    collector.set_seed(3)
-    batches = collect(collector, 3)
-    for batch in batches:
-        assert batch.numel() == 120
-        assert batch["next", "image"].shape[-3:] == (3, 16, 16)
-        assert batch["next", "reward"].shape[-1] == 1
-    dones = torch.cat([b["next", "done"].reshape(-1) for b in batches])
-    assert dones.any()  # episodes ended (crash, success or truncation) and the workers reset them
-    images = torch.cat([b["image"].reshape(-1, 3, 16, 16) for b in batches])
-    assert torch.allclose(images.sum(1), torch.ones(1))  # one-hot semantics in every frame
