@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import json
 import re
-import subprocess
 import sys
 
 import pytest
@@ -35,11 +34,6 @@ REAL_PROXY = {"appearance": "real", "jitter_m": 0.1, "jitter_deg": 5.0}
 HOMES = {"seen": ["living_room"], "unseen": ["studio_flat"]}
 
 
-def evaluate(*args: str) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "abn_torchrl.evaluate", *args]
-    return subprocess.run(command, capture_output=True, text=True, timeout=300)
-
-
 @pytest.fixture(scope="module")
 def tiny_segnet(tmp_path_factory):
     """A real, tiny SegNet checkpoint for the tiny agent's 16 px images."""
@@ -51,16 +45,17 @@ def tiny_segnet(tmp_path_factory):
 
 
 @pytest.mark.slow
-def test_seen_unseen_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_path):
-    result = evaluate(
+def test_seen_unseen_and_real_proxy_columns_in_one_table(tiny_dqn_run, tiny_segnet, tmp_path, monkeypatch):
+    args = [
         f"checkpoint={tiny_dqn_run / 'checkpoints' / 'dqn.pt'}",
         "trials=2",
         "real_trials_in_table=1",
         "baselines=[follower]",  # the oracle's rows plan RRT* on the true map each trial: the follower's row suffices
         f"real_proxy.segnet={tiny_segnet}",
         f"hydra.run.dir={tmp_path}",
-    )
-    assert result.returncode == 0, result.stderr[-2000:]
+    ]
+    monkeypatch.setattr(sys, "argv", ["evaluate", *args])
+    evaluate_main()  # in-process: the command line without a 5 s start-up
     results = json.loads((tmp_path / "navigation.json").read_text())
     by_row = {(r["agent"], r["column"]): r for r in results}
     agent = next(r["agent"] for r in results if r["checkpoint"])

@@ -3,12 +3,12 @@ summarised into one table."""
 
 from __future__ import annotations
 
-import subprocess
 import sys
 
 import pytest
 
 from abn_torchrl.sweep_summary import collect_runs, main
+from abn_torchrl.train_dqn import main as train_dqn_main
 
 TINY = [
     "env.layout=[empty_room]", "env.image_size=16", "env.max_steps=20", "model.channels=[8,8,8]", "model.hidden=16",
@@ -18,11 +18,12 @@ TINY = [
 
 
 @pytest.mark.slow
-def test_a_joblib_multirun_runs_jobs_in_parallel_in_their_own_folders_and_one_summary(tmp_path):
+def test_a_joblib_multirun_runs_jobs_in_parallel_in_their_own_folders_and_one_summary(tmp_path, monkeypatch):
     sweep = tmp_path / "sweep"
-    command = [sys.executable, "-m", "abn_torchrl.train_dqn", "-m", "env.input=rgb,depth", "seed=0", *TINY,
-               "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={sweep}"]  # fmt: skip
-    subprocess.run(command, check=True, capture_output=True, timeout=300)
+    args = ["-m", "env.input=rgb,depth", "seed=0", *TINY, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2",
+            f"hydra.sweep.dir={sweep}"]  # fmt: skip
+    monkeypatch.setattr(sys, "argv", ["train_dqn", *args])
+    train_dqn_main()  # the sweep in-process (the command line without a 5 s start-up), its jobs in joblib's workers
     runs = collect_runs(sweep)
     assert len(runs) == 2 and len({r["job"] for r in runs}) == 2
     assert all("seed=0" in r["overrides"] for r in runs)

@@ -5,7 +5,6 @@ maximising the success rate train_dqn's main returns, into a sqlite study; the s
 from __future__ import annotations
 
 import json
-import subprocess
 import sys
 
 import optuna
@@ -15,6 +14,7 @@ from hydra import compose, initialize_config_dir
 
 from abn_torchrl.config import CONF_DIR
 from abn_torchrl.sweep_summary import main as summarize_sweep
+from abn_torchrl.train_dqn import main as train_dqn_main
 
 TINY = [
     "env.layout=[empty_room]", "env.image_size=16", "env.max_steps=20", "model.channels=[8,8,8]", "model.hidden=16",
@@ -53,13 +53,13 @@ def test_the_optuna_sweep_searches_lr_target_update_and_epsilon():
 
 
 @pytest.mark.slow
-def test_an_optuna_search_through_submitit_maximises_the_returned_success_rate(tmp_path):
+def test_an_optuna_search_through_submitit_maximises_the_returned_success_rate(tmp_path, monkeypatch):
     sweep = tmp_path / "optuna"
-    command = [sys.executable, "-m", "abn_torchrl.train_dqn", "-m", "+sweep=optuna_dqn", *TINY,
-               "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=2", "hydra/launcher=submitit_local",
-               "hydra.launcher.timeout_min=10", f"hydra.sweep.dir={sweep}",
-               f"hydra.sweeper.storage=sqlite:///{tmp_path}/study.db", "hydra.sweeper.study_name=tiny"]  # fmt: skip
-    subprocess.run(command, check=True, capture_output=True, timeout=400)
+    args = ["-m", "+sweep=optuna_dqn", *TINY, "hydra.sweeper.n_trials=2", "hydra.sweeper.n_jobs=2",
+            "hydra/launcher=submitit_local", "hydra.launcher.timeout_min=10", f"hydra.sweep.dir={sweep}",
+            f"hydra.sweeper.storage=sqlite:///{tmp_path}/study.db", "hydra.sweeper.study_name=tiny"]  # fmt: skip
+    monkeypatch.setattr(sys, "argv", ["train_dqn", *args])
+    train_dqn_main()  # the sweeper in-process (no 5 s start-up), the trials in submitit's jobs
     stored = optuna.load_study(study_name="tiny", storage=f"sqlite:///{tmp_path}/study.db")
     assert [t.state.name for t in stored.trials] == ["COMPLETE", "COMPLETE"]  # a resumable, persistent study
     assert any((sweep / ".submitit").iterdir())
