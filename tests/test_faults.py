@@ -58,12 +58,11 @@ def loss_steps(run: Path) -> np.ndarray:
 
 
 @pytest.mark.slow
-def test_a_run_killed_with_sigkill_resumes_to_the_same_frames_with_a_gap_free_loss_curve(tmp_path):
+def test_a_run_killed_with_sigkill_resumes_to_the_same_frames_with_a_gap_free_loss_curve(compose_config, tmp_path):
     run, every, frames = tmp_path / "run", 128, 640
-    command = train_command(run, f"train.frames={frames}", "train.num_workers=1",
-                            f"train.checkpoint_every_frames={every}")  # fmt: skip
-    first = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                             start_new_session=True)  # fmt: skip
+    overrides = [f"train.frames={frames}", "train.num_workers=1", f"train.checkpoint_every_frames={every}"]
+    first = subprocess.Popen(train_command(run, *overrides), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                             text=True, start_new_session=True)  # fmt: skip
     wait_for(run / "checkpoints" / "dqn.pt", first, timeout=300)
     os.killpg(first.pid, signal.SIGKILL)
     first.wait(timeout=30)
@@ -71,7 +70,7 @@ def test_a_run_killed_with_sigkill_resumes_to_the_same_frames_with_a_gap_free_lo
     killed_at = load_checkpoint(run, "dqn")["frames"]
     assert every <= killed_at < frames and not (run / "train.json").exists()
 
-    subprocess.run(command, check=True, capture_output=True, timeout=300)  # same folder: resumes
+    train(compose_config("train_dqn", [*TINY, *overrides]), run)  # same folder: resumes (in-process: no 5 s start-up)
     assert load_checkpoint(run, "dqn")["frames"] == frames
     assert str(frames) in (run / "train.json").read_text()
     steps = loss_steps(run)
