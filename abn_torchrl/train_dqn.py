@@ -184,11 +184,19 @@ def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
                           f"resume={checkpoint} to start from it on purpose")  # fmt: skip
 
 
+RECENT_EPISODES = 100  # the training curves' window: the outcomes and returns of this many last episodes
+
+
+def recent_episodes() -> dict[str, deque]:
+    return {key: deque(maxlen=RECENT_EPISODES) for key in ("success", "collision", "stall_end", "return")}
+
+
 @dataclass
 class TrainState:
     """What a run has done besides its modules' weights: frames, optimiser steps, training wall time,
     the best periodic evaluation so far and the last one (with the frame count it ran at), the kept
-    candidate checkpoints (``train.select_top_k``) and the final selection among them."""
+    candidate checkpoints (``train.select_top_k``), the final selection among them, and the last episodes'
+    outcomes (``recent``), so that a resumed run's training curves go on from the same window."""
 
     frames: int = 0
     updates: int = 0
@@ -198,14 +206,18 @@ class TrainState:
     evaluated_at: int | None = None
     candidates: list = field(default_factory=list)
     selection: dict = field(default_factory=dict)
+    recent: dict[str, deque] = field(default_factory=recent_episodes)
 
     def state_dict(self) -> dict:
-        return dataclasses.asdict(self)
+        return dataclasses.asdict(self) | {"recent": {key: list(values) for key, values in self.recent.items()}}
 
     def load_state_dict(self, state: Mapping) -> None:
         defaults = TrainState()
         for f in dataclasses.fields(self):
             setattr(self, f.name, state.get(f.name, getattr(defaults, f.name)))
+        self.recent = recent_episodes()  # a checkpoint from before the window was stored starts it empty
+        for key, values in state.get("recent", {}).items():
+            self.recent[key].extend(values)
 
 
 def pack_images(transitions: TensorDictBase) -> TensorDictBase:
@@ -455,9 +467,8 @@ class PeriodicEvaluation:
                            "candidates": scored}  # fmt: skip
 
 
-def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: DictConfig, logger,
-               recent: dict[str, deque]) -> float:  # fmt: skip
-    """Store a collector batch, count its frames and finished episodes (``recent``: the last ones' outcomes
+def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: DictConfig, logger) -> float:
+    """Store a collector batch, count its frames and finished episodes (``state.recent``: the last ones' outcomes
     and return), log them, and update once enough is stored; returns the seconds the update took."""
     learner.store(batch)
     batch = batch.reshape(-1)
@@ -465,6 +476,7 @@ def learn_from(batch: TensorDictBase, learner: Learner, state: TrainState, t: Di
     learner.egreedy.step(batch.numel())
     done = batch["next", "done"].squeeze(-1)
     ended = batch["next"][done]
+    recent = state.recent
     recent["success"].extend(ended["success"].squeeze(-1).tolist())
     recent["collision"].extend(ended["collision"].squeeze(-1).tolist())
     recent["stall_end"].extend(ended_by_stall(ended).squeeze(-1).tolist())
@@ -526,11 +538,11 @@ def prepare_demonstrations(cfg: DictConfig, env_fn: partial, learner: Learner, s
     checkpoint_run(checkpoints, learner, state, cfg)
 
 
-def show_progress(progress: tqdm, frames: int, learner: Learner, state: TrainState, recent: dict[str, deque]) -> None:
+def show_progress(progress: tqdm, frames: int, learner: Learner, state: TrainState) -> None:
     progress.update(frames)
     progress.set_postfix(
         eps=f"{learner.egreedy.eps.item():.2f}",
-        success=f"{np.mean(recent['success']):.2f}" if recent["success"] else "-",
+        success=f"{np.mean(state.recent['success']):.2f}" if state.recent["success"] else "-",
         eval=f"{state.eval.get('success_rate', float('nan')):.2f}",
         fps=f"{state.frames / max(state.wall_time_s, 1e-9):.0f}",
     )
@@ -561,7 +573,6 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
         collector = make_collector(t.collector, env_fn, learner.explore, seeds, t.frames_per_batch,
                                    t.frames - state.frames, OmegaConf.to_container(t.ray, resolve=True))  # fmt: skip
 
-    recent = {key: deque(maxlen=100) for key in ("success", "collision", "stall_end", "return")}  # the last episodes
     progress = tqdm(total=t.frames, initial=state.frames, desc="train_dqn", unit="frame", dynamic_ncols=True)
     next_eval = (state.frames // t.eval_every_frames + 1) * t.eval_every_frames
     next_checkpoint = (state.frames // t.checkpoint_every_frames + 1) * t.checkpoint_every_frames
@@ -571,7 +582,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
     try:
         for batch in collect(collector) if collector is not None else []:
             timing["wait_s"] += time.perf_counter() - mark
-            timing["update_s"] += learn_from(batch, learner, state, t, logger, recent)
+            timing["update_s"] += learn_from(batch, learner, state, t, logger)
             sync_weights(collector)
             state.wall_time_s = time.perf_counter() - started
             if state.frames >= next_eval:
@@ -583,7 +594,7 @@ def train(cfg: DictConfig, run_dir: Path) -> dict:
             if t.max_minutes is not None and state.wall_time_s >= 60 * t.max_minutes:
                 print(f"train.max_minutes ({t.max_minutes}) reached at {state.frames} frames")
                 break
-            show_progress(progress, batch.numel(), learner, state, recent)
+            show_progress(progress, batch.numel(), learner, state)
             mark = time.perf_counter()
     except CollectorError as err:
         checkpoint_run(checkpoints, learner, state, cfg)

@@ -24,7 +24,15 @@ from abn_torchrl.evaluate import evaluate_policy
 from abn_torchrl.explain.__main__ import validate as validate_explain
 from abn_torchrl.export import describe_training
 from abn_torchrl.modules import recurrent_state_transforms
-from abn_torchrl.train_dqn import TRAINING_KEYS, Learner, make_training_env, train, unpack_images, validate
+from abn_torchrl.train_dqn import (
+    TRAINING_KEYS,
+    Learner,
+    TrainState,
+    make_training_env,
+    train,
+    unpack_images,
+    validate,
+)
 
 TINY = [
     "env.layout=[living_room]", "env.image_size=16", "env.max_steps=40", "env.planner_min_iterations=200",
@@ -277,6 +285,18 @@ def test_resume_continues_frames_optimiser_exploration_and_replay_buffer(compose
     loss_csv = (tmp_path / "logs" / "dqn" / "scalars" / "train_loss.csv").read_text().splitlines()
     steps = [int(float(line.split(",")[0])) for line in loss_csv]
     assert min(steps) <= 128 < max(steps) == 256  # one curve across both runs
+    # the curves' window of the last episodes goes on: the resumed run's first logged mean return counts the first
+    # run's episodes too (a window started afresh would average the new episodes alone)
+    ended, window = len(before["recent"]["return"]), after["recent"]["return"]
+    assert ended >= 3 and window[:ended] == before["recent"]["return"] and len(window) > ended
+    returns = np.loadtxt(tmp_path / "logs" / "dqn" / "scalars" / "train_episode_return.csv", delimiter=",", ndmin=2)
+    first_resumed = returns[returns[:, 0] > 128][0, 1]
+    means = {k: np.mean(window[: ended + k]) for k in range(1, len(window) - ended + 1)}
+    counted = [k for k, mean in means.items() if first_resumed == pytest.approx(mean)]
+    assert counted and first_resumed != pytest.approx(np.mean(window[ended : ended + counted[0]]))
+    old_checkpoint = TrainState()
+    old_checkpoint.load_state_dict({"frames": 64})  # a checkpoint from before the window was stored
+    assert old_checkpoint.recent["success"].maxlen == 100 and not old_checkpoint.recent["success"]
 
 
 def test_a_rerun_in_a_run_folder_with_another_config_is_refused(compose_config, tmp_path):
