@@ -3,7 +3,7 @@ what a stored agent may run on (the episode seeds it trained on, the real proxy 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import torch
@@ -11,10 +11,10 @@ from omegaconf import DictConfig, OmegaConf
 from torchrl.objectives import DQNLoss
 
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state
-from abn_torchrl.config import ConfigError
+from abn_torchrl.config import ConfigError, flat_keys
 from abn_torchrl.envs.factory import frame_stack, split_env_config, subgoal_scalars
 from abn_torchrl.envs.real_proxy import require_held_out_look
-from abn_torchrl.modules import AttentionBranch, NavQNetwork, SegNet, make_q_actor
+from abn_torchrl.modules import AttentionBranch, NavQNetwork, QEnsemble, SegNet, make_q_actor
 from abn_torchrl.transforms import INPUT_CHANNELS
 
 
@@ -104,6 +104,34 @@ def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
     """The greedy Q-value actor and the training config stored in a ``dqn`` checkpoint."""
     network, cfg = load_dqn_network(path)
     return make_q_actor(network).eval(), cfg
+
+
+ENSEMBLE_FREE_ENV_KEYS = ("rewards",)  # what the members of an ensemble may differ in: it shapes training alone
+
+
+def load_dqn_ensemble(paths: Sequence[str | Path]) -> tuple[torch.nn.Module, DictConfig]:
+    """The greedy actor of a :class:`~abn_torchrl.modules.QEnsemble` of the ``dqn`` checkpoints at ``paths``, and the
+    first one's training config. The members must have trained in one env config but for its rewards, so that
+    they read the same observations; one that differs is refused, naming the key."""
+    members, configs = zip(*(load_dqn_network(path) for path in paths), strict=True)
+    for path, member in zip(paths, members, strict=True):
+        if member.recurrent_hidden:
+            raise CheckpointError(f"{path} is a recurrent DQN: an ensemble averages one-frame DQNs' Q-values")
+
+    def observed(cfg: DictConfig) -> dict[str, object]:
+        env = OmegaConf.to_container(cfg.env, resolve=True)
+        return flat_keys({key: value for key, value in env.items() if key not in ENSEMBLE_FREE_ENV_KEYS})
+
+    first = observed(configs[0])
+    for path, cfg in zip(paths[1:], configs[1:], strict=True):
+        other = observed(cfg)
+        differing = sorted(key for key in first.keys() | other.keys() if first.get(key) != other.get(key))
+        if differing:
+            key = differing[0]
+            raise CheckpointError(f"{path} cannot join an ensemble with {paths[0]}: env.{key} is {other.get(key)!r} "
+                                  f"in the one and {first.get(key)!r} in the other (members may differ in "
+                                  f"env.{', env.'.join(ENSEMBLE_FREE_ENV_KEYS)} alone)")  # fmt: skip
+    return make_q_actor(QEnsemble(members)).eval(), configs[0]
 
 
 def load_branch(path: str | Path, dqn: NavQNetwork) -> AttentionBranch:

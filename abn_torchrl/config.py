@@ -80,3 +80,10 @@ def require_ordered_seeds(seeds: Mapping[str, Any]) -> None:
             raise ConfigError(f"seeds.{key} ({value}) must be above seeds.{previous} ({seeds[previous]}): "
                               "the stages' episode ranges must stay disjoint")  # fmt: skip
         previous = key
+
+
+def flat_keys(node: object, prefix: str = "") -> dict[str, object]:
+    """A nested config as ``{"a.b.c": value}`` (an empty mapping is one value)."""
+    if isinstance(node, Mapping) and node:
+        return {k: v for key, value in node.items() for k, v in flat_keys(value, f"{prefix}{key}.").items()}
+    return {prefix.removesuffix("."): node}

@@ -15,7 +15,7 @@ checkpoint's camera reliance is measured on its seen trials. Writes ``navigation
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 
 import hydra
@@ -26,7 +26,14 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import EGreedyModule
 from tqdm import tqdm
 
-from abn_torchrl.agents import checked_load, load_dqn, load_segnet, training_seeds, validate_real_proxy
+from abn_torchrl.agents import (
+    checked_load,
+    load_dqn,
+    load_dqn_ensemble,
+    load_segnet,
+    training_seeds,
+    validate_real_proxy,
+)
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.config import (
@@ -164,7 +171,7 @@ def evaluate_policy(
 
 
 def evaluate_checkpoint(
-    path: str,
+    path: str | Sequence[str],
     column: str,
     trials: int,
     seed: int,
@@ -175,19 +182,24 @@ def evaluate_checkpoint(
     real_proxy: Mapping | None = None,
     reliance: Mapping | None = None,
     epsilon: float = 0.0,
+    name: str | None = None,
 ) -> dict:
     """One checkpoint in one column: its own env config updated with ``overrides`` in the column's
     homes (``homes``: seen and unseen layout names); ``real`` needs ``real_proxy`` (``{"env": {...},
     "segnet": PATH}``, see ``conf/real_proxy``). ``reliance`` and ``epsilon`` as for :func:`evaluate_policy`;
-    an epsilon-greedy agent's name ends in ``_eps<epsilon>``."""
-    actor, train_cfg = load_dqn(path)
+    an epsilon-greedy agent's name ends in ``_eps<epsilon>``. A list of paths is one agent, the ensemble of
+    their Q-values (:func:`~abn_torchrl.agents.load_dqn_ensemble`), in the first one's env config; ``name`` names
+    the row (default: the checkpoint's run)."""
+    ensemble = not isinstance(path, str | Path)
+    actor, train_cfg = load_dqn_ensemble(path) if ensemble else load_dqn(path)
     proxy_env = real_proxy["env"] if real_proxy else None
     env_cfg = column_env(OmegaConf.merge(train_cfg.env, overrides or {}), column, homes, proxy_env)
     segnet = real_proxy["segnet"] if column == "real" else None
-    name = agent_name(path) + (f"_eps{epsilon:g}" if epsilon else "")
+    name = (name or agent_name(path)) + (f"_eps{epsilon:g}" if epsilon else "")
     result = evaluate_policy(name, actor, env_cfg, column, trials, seed, plots_per_layout, run_dir, segnet, reliance,
                              epsilon)  # fmt: skip
-    return {"checkpoint": str(path), **result}
+    members = {"ensemble": [str(member) for member in path]} if ensemble else {}
+    return {"checkpoint": " + ".join(map(str, path)) if ensemble else str(path), **members, **result}
 
 
 def evaluate_baseline(
@@ -311,16 +323,28 @@ def validate(cfg: DictConfig) -> None:
             raise ConfigError(f"reliance.{key} must be positive, got {cfg.reliance[key]!r}")
     agents = {}
     for path in checkpoints_of(cfg):
-        train_cfg = checked_load("checkpoint", load_dqn, path)[1]
-        agents[path] = OmegaConf.merge(train_cfg.env, env_overrides(cfg))
-        for column in columns:
-            split_env_config(column_env(agents[path], column, cfg.homes, cfg.real_proxy.env))
-        if "unseen" in columns:
-            require_unseen(train_cfg.env.layout, cfg.homes.unseen, path)
-        require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), training_seeds(train_cfg, path))
+        agents[path] = check_agent(cfg, checked_load("checkpoint", load_dqn, path)[1], path, columns)
+    for name, members in (cfg.ensembles or {}).items():
+        key = f"ensembles.{name}"
+        if not isinstance(members, ListConfig) or len(members) < 2:
+            raise ConfigError(f"{key} must be a list of at least two dqn checkpoints, got {members!r}")
+        checked_load(key, load_dqn_ensemble, [str(member) for member in members])
+        for member in members:
+            agents[str(member)] = check_agent(cfg, load_dqn(member)[1], str(member), columns)
     if "real" in columns:
         segnet_seeds = validate_real_proxy(cfg.real_proxy, agents)
         require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), segnet_seeds)
+
+
+def check_agent(cfg: DictConfig, train_cfg: DictConfig, path: str, columns: list[str]) -> DictConfig:
+    """The env config a checkpoint is evaluated in, checked in every column: its homes and seeds held out."""
+    env = OmegaConf.merge(train_cfg.env, env_overrides(cfg))
+    for column in columns:
+        split_env_config(column_env(env, column, cfg.homes, cfg.real_proxy.env))
+    if "unseen" in columns:
+        require_unseen(train_cfg.env.layout, cfg.homes.unseen, path)
+    require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), training_seeds(train_cfg, path))
+    return env
 
 
 def require_unseen(trained: list[str], unseen: list[str], path: str | Path) -> None:
@@ -345,10 +369,12 @@ def run(cfg: DictConfig, run_dir: Path) -> str:
     plots = cfg.trajectory_plots_per_layout
     results = []
     for column in cfg.columns:
-        for path in checkpoints_of(cfg):
+        agents = [(path, None) for path in checkpoints_of(cfg)]
+        agents += [([str(m) for m in members], name) for name, members in (cfg.ensembles or {}).items()]
+        for path, name in agents:
             results.append(evaluate_checkpoint(path, column, cfg.trials, cfg.seed, plots, run_dir, homes, overrides,
-                                               real_proxy, reliance if column == "seen" else None,
-                                               cfg.epsilon))  # fmt: skip
+                                               real_proxy, reliance if column == "seen" else None, cfg.epsilon,
+                                               name))  # fmt: skip
         for name in cfg.baselines or []:
             results.append(evaluate_baseline(name, OmegaConf.merge(cfg.env, overrides), column, cfg.trials,
                                              cfg.seed, plots, run_dir, homes, real_proxy))  # fmt: skip

@@ -38,7 +38,7 @@ from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
-from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.config import CONF_DIR, ConfigError, flat_keys
 from abn_torchrl.data import (
     LOSS_MASK_KEY,
     ProportionalSampler,
@@ -153,12 +153,6 @@ def resolve_resume(cfg: DictConfig, run_dir: Path) -> Path | None:
     return own if own.is_file() else None
 
 
-def _flatten(node: object, prefix: str = "") -> dict[str, object]:
-    if isinstance(node, dict) and node:
-        return {k: v for key, value in node.items() for k, v in _flatten(value, f"{prefix}{key}.").items()}
-    return {prefix.removesuffix("."): node}
-
-
 def _resumable(key: str) -> bool:
     return any(key == k or key.startswith(f"{k}.") for k in RESUMABLE_KEYS)
 
@@ -173,7 +167,7 @@ def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
     """
     current = OmegaConf.to_container(cfg, resolve=True)
     stored = {key: stored.get(key, "<unset>") for key in TRAINING_KEYS}
-    old, new = _flatten(stored), _flatten({key: current.get(key, "<unset>") for key in TRAINING_KEYS})
+    old, new = flat_keys(stored), flat_keys({key: current.get(key, "<unset>") for key in TRAINING_KEYS})
     old, new = ({k: v for k, v in d.items() if not _resumable(k)} for d in (old, new))
     differ = sorted(k for k in old.keys() | new.keys() if old.get(k, "<unset>") != new.get(k, "<unset>"))
     if differ:

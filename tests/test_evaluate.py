@@ -202,3 +202,31 @@ def test_epsilon_greedy_trials_repeat_for_a_seed_and_leave_the_greedy_path(tiny_
     assert noisy["trials_detail"] == again["trials_detail"]  # the random actions are seeded by the episode
     assert noisy["agent"] == greedy["agent"] + "_eps0.5" and noisy["epsilon"] == 0.5
     assert noisy["trials_detail"] != greedy["trials_detail"]  # other actions: other returns and paths
+
+
+def test_an_ensemble_of_one_agent_twice_drives_as_that_agent_and_is_named_by_its_key(tiny_dqn_run, tmp_path):
+    checkpoint = str(tiny_dqn_run / "checkpoints" / "dqn.pt")
+    single = evaluate_checkpoint(checkpoint, "seen", 2, 2000000, 0, tmp_path / "single", HOMES)
+    twice = evaluate_checkpoint([checkpoint, checkpoint], "seen", 2, 2000000, 0, tmp_path / "twice", HOMES,
+                                name="twice")  # fmt: skip
+    assert twice["trials_detail"] == single["trials_detail"]  # the mean of two equal Q-values is that Q
+    assert twice["agent"] == "twice" and twice["ensemble"] == [checkpoint, checkpoint]
+    assert twice["checkpoint"] == f"{checkpoint} + {checkpoint}" and "ensemble" not in single
+
+
+def test_ensemble_members_may_differ_in_their_rewards_alone(tiny_dqn_run, tmp_path):
+    checkpoint = tiny_dqn_run / "checkpoints" / "dqn.pt"
+    state = load_checkpoint(checkpoint, "dqn")
+    state["config"]["env"]["rewards"]["proximity"] = -0.25  # trained on other rewards: the same observations
+    other_rewards = tmp_path / "other_rewards.pt"
+    save_checkpoint(other_rewards, state)
+    state["config"]["env"]["max_steps"] = 7
+    other_task = tmp_path / "other_task.pt"
+    save_checkpoint(other_task, state)
+    sim = [f"checkpoint={checkpoint}", "columns=[seen,unseen]"]  # the tiny agent has no SegNet of its image size
+    check_config(configured(*sim, f"+ensembles.pair=[{checkpoint},{other_rewards}]"), validate)
+    message = f"ensembles.pair: {other_task} cannot join an ensemble with {checkpoint}: env.max_steps is 7"
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        check_config(configured(*sim, f"+ensembles.pair=[{checkpoint},{other_task}]"), validate)
+    with pytest.raises(ConfigError, match=r"ensembles\.solo must be a list of at least two dqn checkpoints"):
+        check_config(configured(*sim, f"+ensembles.solo=[{checkpoint}]"), validate)

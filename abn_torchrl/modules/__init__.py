@@ -1,4 +1,4 @@
-"""Networks: the navigation Q-network, its attention branch, and the SegNet."""
+"""Networks: the navigation Q-network (alone or as an ensemble), its attention branch, and the SegNet."""
 
 from abn_torchrl.modules.attention_branch import (
     EXPLAINED_OUT_KEYS,
@@ -10,6 +10,7 @@ from abn_torchrl.modules.attention_branch import (
     make_explained_policy,
     upsample,
 )
+from abn_torchrl.modules.q_ensemble import QEnsemble
 from abn_torchrl.modules.q_network import (
     IMAGE_KEY,
     RECURRENT_STATE_KEY,
@@ -33,6 +34,7 @@ __all__ = [
     "AttentionBranch",
     "ExplainedQNetwork",
     "NavQNetwork",
+    "QEnsemble",
     "SegNet",
     "SharedConvExplainedQNetwork",
     "SubgoalMaps",
