@@ -46,7 +46,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 # (``train.save_replay`` changes no behaviour: the default, so that a resumed old run saves its buffer from then on).
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0,
-            "rewards": {"proximity": 0.0, "proximity_m": 0.15}},
+            "frame_stack": 1, "rewards": {"progress": "euclidean", "proximity": 0.0, "proximity_m": 0.15}},
     "model": {"dueling": False, "recurrent_hidden": 0, "recurrent_skip": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True, "td_weight": 1.0,
@@ -128,8 +128,9 @@ def load_dqn_ensemble(paths: Sequence[str | Path]) -> tuple[torch.nn.Module, Dic
         differing = sorted(key for key in first.keys() | other.keys() if first.get(key) != other.get(key))
         if differing:
             key = differing[0]
-            raise CheckpointError(f"{path} cannot join an ensemble with {paths[0]}: env.{key} is {other.get(key)!r} "
-                                  f"in the one and {first.get(key)!r} in the other (members may differ in "
+            theirs, ours = (config.get(key, "unset") for config in (other, first))
+            raise CheckpointError(f"{path} cannot join an ensemble with {paths[0]}: env.{key} is {theirs!r} in the "
+                                  f"former and {ours!r} in the latter (members may differ in "
                                   f"env.{', env.'.join(ENSEMBLE_FREE_ENV_KEYS)} alone)")  # fmt: skip
     return make_q_actor(QEnsemble(members)).eval(), configs[0]
 

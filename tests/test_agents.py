@@ -2,7 +2,12 @@
 
 from __future__ import annotations
 
-from abn_torchrl.agents import stored_config
+from pathlib import Path
+
+from abn_torchrl.agents import load_dqn_ensemble, stored_config
+from abn_torchrl.checkpoint import load_checkpoint
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_options_added_since_a_checkpoint_get_the_values_it_was_trained_with_at_any_depth():
@@ -14,3 +19,11 @@ def test_options_added_since_a_checkpoint_get_the_values_it_was_trained_with_at_
     older = stored_config({"config": {"train": {"lr": 1e-4}}})
     assert older.train.demos.frames == 0 and older.train.demos.teacher == "oracle"
     assert older.train.teacher_labels.weight == 0.0
+
+
+def test_the_committed_semantic_seeds_read_the_same_observations_and_form_an_ensemble():
+    """Two of the three were written before ``env.frame_stack`` existed: it is filled in, so they compare equal."""
+    paths = ["checkpoints/dqn_semantic.pt", "checkpoints/dqn_semantic_seed1.pt", "checkpoints/dqn_semantic_seed2.pt"]
+    assert [stored_config(load_checkpoint(ROOT / path, "dqn")).env.frame_stack for path in paths] == [1, 1, 1]
+    actor, cfg = load_dqn_ensemble([str(ROOT / path) for path in paths])
+    assert len(actor.module[0].module.members) == 3 and cfg.env.input == "semantic"
