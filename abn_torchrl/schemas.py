@@ -532,6 +532,7 @@ class EnvSchema:
     image_size: int = MISSING
     max_steps: int = MISSING
     robot_radius: float = MISSING
+    collision_margin: float = MISSING
     robot_height: float = MISSING
     forward_step: float = MISSING
     turn_deg: float = MISSING

@@ -406,7 +406,8 @@ class PeriodicEvaluation:
     of many evaluations a lucky draw more often than the best agent."""
 
     def __init__(self, cfg: DictConfig, env_cfg: dict, logger, checkpoints: Path, actor) -> None:
-        self.env = carry_recurrent_state(make_env(env_cfg), actor)  # the env of ``actor`` and its candidates
+        # the env of ``actor`` and its candidates; crashes at the robot's own radius, as held-out trials do
+        self.env = carry_recurrent_state(make_env(env_cfg | {"collision_margin": 0.0}), actor)
         self.seeds = [cfg.eval_seed + i for i in range(cfg.train.eval_episodes)]
         self.cfg, self.logger = cfg, logger
         self.best_path, self.candidates_dir = checkpoints / "best.pt", checkpoints / "candidates"

@@ -165,7 +165,7 @@ def test_a_segnet_trained_with_another_camera_is_refused(tiny_dqn_run, tiny_segn
 def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env():
     cfg = configured("checkpoint=checkpoints/dqn_semantic.pt", "+env_overrides.max_steps=7", "env.clutter.max_count=0")
     assert env_overrides(cfg) == {"clutter": OmegaConf.to_container(cfg.env.clutter), "subgoal_track_radius": 0.0,
-                                  "max_steps": 7}  # fmt: skip
+                                  "collision_margin": 0.0, "max_steps": 7}  # fmt: skip
 
 
 def test_a_missing_checkpoint_is_one_clear_error(tmp_path, monkeypatch):

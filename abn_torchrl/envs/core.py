@@ -62,6 +62,9 @@ class HomeNavConfig:
     map would, while collisions and rendering use the shifted furniture; the start is also free there.
 
     ``clutter``: the unmapped obstacles added to each episode after planning (:class:`ClutterConfig`).
+    ``collision_margin``: a forward step whose sweep comes nearer an obstacle than ``robot_radius`` plus this
+    crashes (a training option: the evaluation app sets it to 0 for every agent, so a crash then teaches a
+    margin that the held-out trials do not charge); at most ``planning_margin``.
     ``subgoal_track_radius``: if positive, a sub-goal also counts as passed once the robot, within this
     distance of the path, has driven past it along the path (``PathProgress``); 0 (the default) turns
     that off: sub-goals are passed within ``subgoal_radius`` plus their reach (docs/env.md).
@@ -78,6 +81,7 @@ class HomeNavConfig:
     appearance: str = "sim"
     max_steps: int = 500
     robot_radius: float = 0.22
+    collision_margin: float = 0.0
     robot_height: float = 1.0
     forward_step: float = 0.25
     turn_deg: float = 22.5
@@ -127,9 +131,19 @@ class HomeNavConfig:
         for name in positive.split():
             if not (_is_number(getattr(self, name)) and getattr(self, name) > 0):
                 raise ValueError(f"{name} must be positive, got {getattr(self, name)!r}")
-        for name in ("planning_margin", "min_goal_distance", "jitter_m", "jitter_deg", "subgoal_track_radius"):
+        for name in (
+            "planning_margin",
+            "collision_margin",
+            "min_goal_distance",
+            "jitter_m",
+            "jitter_deg",
+            "subgoal_track_radius",
+        ):
             if not (_is_number(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ValueError(f"{name} must be non-negative, got {getattr(self, name)!r}")
+        if self.collision_margin > self.planning_margin:
+            raise ValueError(f"collision_margin must be at most planning_margin ({self.planning_margin}): the planned "
+                             f"path keeps only that much room, got {self.collision_margin!r}")  # fmt: skip
         for name in ("camera_pitch_deg", "camera_fov_deg"):
             if not _is_number(getattr(self, name)):
                 raise ValueError(f"{name} must be a number, got {getattr(self, name)!r}")
@@ -326,9 +340,10 @@ class HomeNavCore:
             target = np.array([x + cfg.forward_step * math.cos(yaw), y + cfg.forward_step * math.sin(yaw)])
             n_checks = max(2, math.ceil(cfg.forward_step / 0.05) + 1)
             swept = np.linspace(self._pose[:2], target, n_checks)
-            if (self._world.clearance(swept) < cfg.robot_radius).any():
+            hit_within = cfg.robot_radius + cfg.collision_margin
+            if (self._world.clearance(swept) < hit_within).any():
                 collision = True
-                self.collided_with_clutter = bool((self._world.clutter_clearance(swept) < cfg.robot_radius).any())
+                self.collided_with_clutter = bool((self._world.clutter_clearance(swept) < hit_within).any())
                 reward += cfg.rewards.crash
             else:
                 self._pose[:2] = target

@@ -146,6 +146,20 @@ def test_the_proximity_term_charges_every_step_that_ends_within_its_gap_of_an_ob
         HomeNavEnv(layout, rewards={"proximity": -1.0, "proximity_m": 0.0}, **SMALL)
 
 
+def test_a_collision_margin_crashes_a_step_that_ends_within_it_of_an_obstacle(tmp_path):
+    # facing the wall at x = 5 from 0.8 m: two forward steps end 0.55 m and 0.30 m from it (0.08 m of gap)
+    layout = fixed_room(tmp_path, start=(4.2, 2.5, 0.0), goal=(1.0, 2.5))
+    plain, margin = (HomeNavEnv(layout, seed=0, collision_margin=m, **SMALL) for m in (0.0, 0.15))
+    for env, crashed in ((plain, False), (margin, True)):
+        td = act(env, act(env, env.reset(), 0), 0)
+        assert td["collision"].item() is crashed and td["done"].item() is crashed
+    assert plain.pose[0] == pytest.approx(4.7) and margin.pose[0] == pytest.approx(4.45)  # the crash did not move it
+    with pytest.raises(ValueError, match=r"collision_margin must be at most planning_margin \(0\.18\)"):
+        HomeNavEnv(layout, collision_margin=0.2, **SMALL)
+    with pytest.raises(ValueError, match="collision_margin must be non-negative"):
+        HomeNavEnv(layout, collision_margin=-0.1, **SMALL)
+
+
 def test_episode_truncates_after_max_steps(tmp_path):
     env = HomeNavEnv(fixed_room(tmp_path, start=(2.5, 2.5, 0.0), goal=(0.6, 0.6)), max_steps=5, seed=0, **SMALL)
     td = env.reset()
