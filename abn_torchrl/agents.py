@@ -107,13 +107,15 @@ def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
     return make_q_actor(network).eval(), cfg
 
 
-ENSEMBLE_FREE_ENV_KEYS = ("rewards",)  # what the members of an ensemble may differ in: it shapes training alone
+# what the members of an ensemble may differ in: both shape training alone (evaluate sets collision_margin to 0)
+ENSEMBLE_FREE_ENV_KEYS = ("rewards", "collision_margin")
 
 
-def load_dqn_ensemble(paths: Sequence[str | Path]) -> tuple[torch.nn.Module, DictConfig]:
-    """The greedy actor of a :class:`~abn_torchrl.modules.QEnsemble` of the ``dqn`` checkpoints at ``paths``, and the
-    first one's training config. The members must have trained in one env config but for its rewards, so that
-    they read the same observations; one that differs is refused, naming the key."""
+def load_dqn_ensemble(paths: Sequence[str | Path]) -> tuple[torch.nn.Module, list[DictConfig]]:
+    """The greedy actor of a :class:`~abn_torchrl.modules.QEnsemble` of the ``dqn`` checkpoints at ``paths``, and
+    their training configs. The members must have trained in one env config but for
+    :data:`ENSEMBLE_FREE_ENV_KEYS`, so that they read the same observations; one that differs is refused, naming
+    the key."""
     members, configs = zip(*(load_dqn_network(path) for path in paths), strict=True)
     for path, member in zip(paths, members, strict=True):
         if member.recurrent_hidden:
@@ -133,7 +135,7 @@ def load_dqn_ensemble(paths: Sequence[str | Path]) -> tuple[torch.nn.Module, Dic
             raise CheckpointError(f"{path} cannot join an ensemble with {paths[0]}: env.{key} is {theirs!r} in the "
                                   f"former and {ours!r} in the latter (members may differ in "
                                   f"env.{', env.'.join(ENSEMBLE_FREE_ENV_KEYS)} alone)")  # fmt: skip
-    return make_q_actor(QEnsemble(members)).eval(), configs[0]
+    return make_q_actor(QEnsemble(members)).eval(), list(configs)
 
 
 def load_branch(path: str | Path, dqn: NavQNetwork) -> AttentionBranch:

@@ -191,7 +191,11 @@ def evaluate_checkpoint(
     their Q-values (:func:`~abn_torchrl.agents.load_dqn_ensemble`), in the first one's env config; ``name`` names
     the row (default: the checkpoint's run)."""
     ensemble = not isinstance(path, str | Path)
-    actor, train_cfg = load_dqn_ensemble(path) if ensemble else load_dqn(path)
+    if ensemble:
+        actor, configs = load_dqn_ensemble(path)
+        train_cfg = configs[0]
+    else:
+        actor, train_cfg = load_dqn(path)
     proxy_env = real_proxy["env"] if real_proxy else None
     env_cfg = column_env(OmegaConf.merge(train_cfg.env, overrides or {}), column, homes, proxy_env)
     segnet = real_proxy["segnet"] if column == "real" else None
@@ -328,9 +332,9 @@ def validate(cfg: DictConfig) -> None:
         key = f"ensembles.{name}"
         if not isinstance(members, ListConfig) or len(members) < 2:
             raise ConfigError(f"{key} must be a list of at least two dqn checkpoints, got {members!r}")
-        checked_load(key, load_dqn_ensemble, [str(member) for member in members])
-        for member in members:
-            agents[str(member)] = check_agent(cfg, load_dqn(member)[1], str(member), columns)
+        paths = [str(member) for member in members]
+        for path, train_cfg in zip(paths, checked_load(key, load_dqn_ensemble, paths)[1], strict=True):
+            agents[path] = check_agent(cfg, train_cfg, path, columns)
     if "real" in columns:
         segnet_seeds = validate_real_proxy(cfg.real_proxy, agents)
         require_disjoint_seeds("seed", range(cfg.seed, cfg.seed + cfg.trials), segnet_seeds)
@@ -367,10 +371,10 @@ def run(cfg: DictConfig, run_dir: Path) -> str:
     homes = OmegaConf.to_container(cfg.homes, resolve=True)
     reliance = OmegaConf.to_container(cfg.reliance, resolve=True)
     plots = cfg.trajectory_plots_per_layout
+    agents = [(path, None) for path in checkpoints_of(cfg)]
+    agents += [([str(m) for m in members], name) for name, members in (cfg.ensembles or {}).items()]
     results = []
     for column in cfg.columns:
-        agents = [(path, None) for path in checkpoints_of(cfg)]
-        agents += [([str(m) for m in members], name) for name, members in (cfg.ensembles or {}).items()]
         for path, name in agents:
             results.append(evaluate_checkpoint(path, column, cfg.trials, cfg.seed, plots, run_dir, homes, overrides,
                                                real_proxy, reliance if column == "seen" else None, cfg.epsilon,

@@ -11,7 +11,7 @@ defaults:
 
 checkpoint: ???              # a dqn checkpoint (or its run folder), or a list of them for one table
 ensembles: {}                # NAME: [CHECKPOINT, ...]: one more row per name, acting on the mean of those DQNs'
-                             # Q-values (members trained in one env config but for env.rewards)
+                             # Q-values (members trained in one env config but for env.rewards and env.collision_margin)
 baselines: [follower, oracle]  # scripted rows without a checkpoint: follower = the sub-goal follower (the paper's map
                                # alone, blind); oracle = plans on the true map, clutter included (upper bound);
                                # replanner = plans on the map plus the clutter its camera has seen (a classical stack

@@ -25,5 +25,5 @@ def test_the_committed_semantic_seeds_read_the_same_observations_and_form_an_ens
     """Two of the three were written before ``env.frame_stack`` existed: it is filled in, so they compare equal."""
     paths = ["checkpoints/dqn_semantic.pt", "checkpoints/dqn_semantic_seed1.pt", "checkpoints/dqn_semantic_seed2.pt"]
     assert [stored_config(load_checkpoint(ROOT / path, "dqn")).env.frame_stack for path in paths] == [1, 1, 1]
-    actor, cfg = load_dqn_ensemble([str(ROOT / path) for path in paths])
-    assert len(actor.module[0].module.members) == 3 and cfg.env.input == "semantic"
+    actor, configs = load_dqn_ensemble([str(ROOT / path) for path in paths])
+    assert len(actor.module[0].module.members) == 3 and [c.env.input for c in configs] == ["semantic"] * 3

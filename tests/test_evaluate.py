@@ -214,10 +214,11 @@ def test_an_ensemble_of_one_agent_twice_drives_as_that_agent_and_is_named_by_its
     assert twice["checkpoint"] == f"{checkpoint} + {checkpoint}" and "ensemble" not in single
 
 
-def test_ensemble_members_may_differ_in_their_rewards_alone(tiny_dqn_run, tmp_path):
+def test_ensemble_members_may_differ_in_their_rewards_and_collision_margin_alone(tiny_dqn_run, tmp_path):
     checkpoint = tiny_dqn_run / "checkpoints" / "dqn.pt"
     state = load_checkpoint(checkpoint, "dqn")
     state["config"]["env"]["rewards"]["proximity"] = -0.25  # trained on other rewards: the same observations
+    state["config"]["env"]["collision_margin"] = 0.05  # and with a training-only margin
     other_rewards = tmp_path / "other_rewards.pt"
     save_checkpoint(other_rewards, state)
     state["config"]["env"]["max_steps"] = 7

@@ -27,6 +27,7 @@ from abn_torchrl.modules import recurrent_state_transforms
 from abn_torchrl.train_dqn import (
     TRAINING_KEYS,
     Learner,
+    PeriodicEvaluation,
     TrainState,
     make_training_env,
     train,
@@ -702,6 +703,17 @@ def test_weights_and_epsilon_reach_the_collector_workers_only_when_synced_and_an
         assert time.monotonic() - started < 5
     finally:
         collector.shutdown()
+
+
+def test_the_periodic_evaluation_crashes_at_the_robots_own_radius_whatever_the_training_margin(
+    compose_config, tmp_path
+):
+    cfg = compose_config("train_dqn", [*TINY, "env.collision_margin=0.1"])
+    learner = Learner(cfg)
+    env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
+    assert make_training_env(env_cfg).base_env.core.config.collision_margin == 0.1  # the collectors' env
+    evaluation = PeriodicEvaluation(cfg, env_cfg, None, tmp_path, learner.actor)
+    assert evaluation.env.base_env.core.config.collision_margin == 0.0  # periodic checks and the final selection
 
 
 def test_best_pt_is_the_top_candidate_reevaluated_on_fresh_episodes(compose_config, tmp_path):

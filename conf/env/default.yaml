@@ -18,7 +18,7 @@ appearance: sim              # sim (training look) | real (held-out look)
 image_size: 64
 max_steps: 300               # truncation: the longest detours need < 150 steps; a robot spinning in place stops sooner
 robot_radius: 0.22           # HSR base footprint
-collision_margin: 0.0        # > 0 (training only): a forward step ending nearer an obstacle than robot_radius + this crashes
+collision_margin: 0.0        # > 0 (training only; evaluation uses 0): a forward step sweeping nearer an obstacle than robot_radius + this crashes
 robot_height: 1.0            # furniture parts below this height are obstacles
 forward_step: 0.25
 turn_deg: 22.5
