@@ -52,7 +52,7 @@ ADDED_OPTIONS = {
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True, "td_weight": 1.0,
               "select_last": False, "sequence_length": 16, "sequence_warmup": 4,
-              "sequence_replay": False,
+              "sequence_replay": False, "image_shift": 0,
               "demos": {"frames": 0, "teacher": "oracle", "ratio": 0.25, "margin": 0.8, "weight": 1.0,
                         "pretrain_updates": 0},
               "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0, "forward_tolerance_m": 0.0}},

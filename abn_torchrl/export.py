@@ -64,6 +64,8 @@ def describe_training(state: dict) -> list[str]:
         lines += [f"- one frame trained on replayed sequences of {train['sequence_length']} consecutive steps, the "
                   f"first {train['sequence_warmup']} without loss (`train.sequence_replay`, the recurrent recipe's "
                   "batches without its GRU)"]  # fmt: skip
+    if train.get("image_shift"):
+        lines += [f"- DrQ: replayed images shifted by up to {train['image_shift']} px (`train.image_shift`)"]
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 

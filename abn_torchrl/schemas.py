@@ -122,6 +122,7 @@ class TrainConfig:
     frames_per_batch: int = MISSING
     buffer_size: int = MISSING
     replay_images: str = MISSING
+    image_shift: int = MISSING
     batch_size: int = MISSING
     learning_starts: int = MISSING
     sequence_length: int = MISSING
@@ -170,6 +171,8 @@ class TrainConfig:
         if not 0 <= self.sequence_warmup < self.sequence_length:
             raise ValueError(f"train.sequence_warmup must be in [0, train.sequence_length): the first steps of a "
                              f"sequence without loss, got {self.sequence_warmup}")  # fmt: skip
+        if self.image_shift < 0:
+            raise ValueError(f"train.image_shift must be 0 (off) or a number of pixels, got {self.image_shift}")
         if self.select_top_k < 0:
             raise ValueError(f"train.select_top_k must be 0 (off) or a number of checkpoints, got {self.select_top_k}")
         if self.select_top_k:

@@ -47,6 +47,7 @@ from abn_torchrl.data import (
     load_replay,
     replay_dir,
     save_replay,
+    shift_images,
 )
 from abn_torchrl.envs import ACTION_NAMES, GeodesicTeacher, make_env
 from abn_torchrl.envs.evaluation import run_trials, summarize
@@ -104,6 +105,9 @@ def validate(cfg: DictConfig) -> None:
     if last_eval_seed > cfg.seeds.navigation:
         raise ConfigError(f"eval_seed ({cfg.eval_seed}): the periodic evaluation and the final selection run episodes "
                           f"up to {last_eval_seed}, into seeds.navigation ({cfg.seeds.navigation})")  # fmt: skip
+    if 2 * t.image_shift >= cfg.env.image_size:
+        raise ConfigError(f"train.image_shift ({t.image_shift}) must be below half of env.image_size "
+                          f"({cfg.env.image_size}): a shift moves the image by up to that many pixels")  # fmt: skip
     if cfg.model.recurrent_hidden or t.sequence_replay:
         check_sequences(t)
 
@@ -236,7 +240,8 @@ class Learner:
     transitions from it (0: none; they serve the pre-training only), and those also get the large-margin loss
     on the teacher's actions. A recurrent network (``model.recurrent_hidden``) stores and replays sequences of
     ``train.sequence_length`` transitions (:func:`~abn_torchrl.data.as_sequences`) and takes the loss over
-    their time dim, without their warm-up steps; ``train.sequence_replay`` does the same for a one-frame network."""
+    their time dim, without their warm-up steps; ``train.sequence_replay`` does the same for a one-frame network.
+    ``train.image_shift`` shifts every replayed image by a few random pixels (DrQ)."""
 
     def __init__(self, cfg: DictConfig) -> None:
         t = cfg.train
@@ -267,7 +272,7 @@ class Learner:
                                              batch_size=(t.batch_size - self.demo_share) // per_item)  # fmt: skip
         self.multistep = WorkerMultiStep(t.n_steps, t.gamma)  # n-step returns per worker stream (1: one-step TD)
         self.grad_clip, self.td_weight = t.grad_clip, t.td_weight
-        self.compact = t.replay_images == "uint8"
+        self.compact, self.image_shift = t.replay_images == "uint8", t.image_shift
         self.demos = None
         if t.demos.frames:
             self.demos = TensorDictReplayBuffer(storage=LazyTensorStorage(t.demos.frames))
@@ -320,6 +325,7 @@ class Learner:
         for _ in range(steps):
             batch, n_demo = self.sample(demonstrations_only)
             batch = unpack_images(batch) if self.compact else batch
+            batch = shift_images(batch, IMAGE_KEYS, self.image_shift)  # DrQ (0: unchanged)
             loss, logged = torch.zeros(()), {}
             if self.td_weight:  # 0: no TD loss, the labels alone train the network (pure DAgger)
                 with set_recurrent_mode(self.recurrent):  # a recurrent network: over the sequences' time dim

@@ -1,11 +1,12 @@
-"""What an optimiser step costs for the one-frame clutter recipe and its recurrent variant (a measurement, not a
-test), side by side in one run.
+"""What an optimiser step costs for the one-frame clutter recipe, its recurrent variant and DrQ's image shifts (a
+measurement, not a test), side by side in one run.
 
     python benchmarks/update_cost.py [--steps 300] [--updates 40] [--repeats 5] [--torch-threads 1]
 
-Both learners are built from ``train_dqn``'s config (``preset=clutter`` with v25's memory inputs; the recurrent one
-adds ``model.recurrent_hidden=128``, sequences of 8), and their replay buffers are filled from the same random-action
-rollout of the training env (``--steps`` frames, n-step transitions as in training). Then, alternating, each runs
+The learners are built from ``train_dqn``'s config (``preset=clutter`` with v25's memory inputs; the recurrent one
+adds ``model.recurrent_hidden=128``, sequences of 8; DrQ adds ``train.image_shift=3``), and their replay buffers are
+filled from the same random-action rollout of the training env (``--steps`` frames, n-step transitions as in
+training). Then, alternating, each runs
 ``--updates`` optimiser steps (DQNLoss, double DQN, batch 64: 64 transitions or 8 sequences of 8) per repeat; the
 table gives the median milliseconds per step over the repeats and the ratio to the one-frame recipe.
 """
@@ -27,7 +28,8 @@ from abn_torchrl.transforms.multistep import TRAJ_KEY
 
 RECIPE = ["preset=clutter", "env.obstacle_memory=24", "model.subgoal_channels=16", "env.stall_meter=32"]
 VARIANTS = {"one frame (v25)": [], "recurrent (v41)": ["model.recurrent_hidden=128", "train.sequence_length=8",
-                                                       "train.sequence_warmup=2"]}  # fmt: skip
+                                                       "train.sequence_warmup=2"],
+            "one frame, DrQ shifts of 3 px": ["train.image_shift=3"]}  # fmt: skip
 
 
 def filled_learner(overrides: list[str], steps: int) -> Learner:

@@ -550,6 +550,31 @@ def test_prioritized_replay_draws_transitions_in_proportion_to_their_td_error(co
     assert common in weight and (rare not in weight or weight[rare] > weight[common])  # beta 1: rarer weighs more
 
 
+def test_drq_shifts_the_images_that_the_loss_replays_and_nothing_else(compose_config, monkeypatch):
+    torch.manual_seed(0)
+    cfg = compose_config("train_dqn", [*TINY, "env.input=rgb", "train.n_steps=1", "train.image_shift=2"])
+    rollout = make_env(dict(cfg.env), seed=0).rollout(32, break_when_any_done=False)
+    rollout["collector", "traj_ids"] = torch.zeros(32, dtype=torch.long)
+    learner = Learner(cfg)
+    learner.store(rollout.unsqueeze(0))
+    replayed, forward = [], learner.loss.forward
+    monkeypatch.setattr(learner.loss, "forward", lambda batch: replayed.append(batch.clone()) or forward(batch))
+    learner.update(1)
+    batch = replayed[0]
+    stored = unpack_images(learner.buffer.storage[batch["index"]])
+    for key in ("subgoal_features", "action", ("next", "reward"), ("next", "subgoal_features")):
+        assert torch.equal(batch[key], stored[key]), key
+    for key in ("image", ("next", "image")):
+        source = torch.nn.functional.pad(stored[key], (2,) * 4, mode="replicate")
+        crops = [[torch.equal(batch[key][i], source[i, :, top : top + 16, left : left + 16])
+                  for top in range(5) for left in range(5)] for i in range(len(batch))]  # fmt: skip
+        assert all(any(row) for row in crops), key  # every replayed image: a crop within 2 px of its stored one
+        assert not torch.equal(batch[key], stored[key]), key  # and some of them moved
+    card = "\n".join(describe_training({"config": OmegaConf.to_container(cfg), "frames": 0, "updates": 0,
+                                         "wall_time_s": 60.0}))  # fmt: skip
+    assert "replayed images shifted by up to 2 px" in card
+
+
 @pytest.mark.parametrize(
     ("override", "key"),
     [
@@ -572,6 +597,8 @@ def test_prioritized_replay_draws_transitions_in_proportion_to_their_td_error(co
         ("train.priority_alpha=1.5", "train.priority_alpha"),
         ("env.obstacle_memory=-2", "env.obstacle_memory"),
         ("train.stall_limit=-1", "train.stall_limit"),
+        ("train.image_shift=-1", "train.image_shift"),
+        ("train.image_shift=32", "train.image_shift"),  # half of the 64 px image
     ],
 )
 def test_bad_configs_fail_fast_naming_the_key(compose_config, override, key):

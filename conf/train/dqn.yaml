@@ -16,6 +16,8 @@ ray:                         # used by collector=ray: one Ray actor per worker
 frames_per_batch: 64         # collected per iteration, over all workers
 buffer_size: 10000           # the paper's replay buffer of 1e4 transitions
 replay_images: uint8         # uint8 (a quarter of the memory: exact for rgb and semantic, depth in 1/255 steps) | float32
+image_shift: 0               # > 0: DrQ (Kostrikov et al. 2021): every replayed image (and next image, independently)
+                             # shifted by up to this many pixels, edges repeated (DrQ: 4 at 84 px); 0: off, the paper's
 batch_size: 64
 learning_starts: 2000        # frames collected before the first update
 sequence_length: 16          # a recurrent network (model.recurrent_hidden > 0) replays sequences of this many consecutive
