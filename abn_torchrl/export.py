@@ -37,6 +37,14 @@ def describe_training(state: dict) -> list[str]:
     train = state["config"]["train"]
     lines = [f"- frames: {state['frames']} ({state['updates']} optimiser steps, {train['num_workers']} collector "
              "workers)"]  # fmt: skip
+    env = state["config"].get("env", {})
+    if env.get("collision_margin"):
+        lines += [f"- training crashes {100 * env['collision_margin']:g} cm before contact (`env.collision_margin`; "
+                  "evaluated at the true radius)"]  # fmt: skip
+    proximity = env.get("rewards", {}).get("proximity")
+    if proximity:
+        lines += [f"- proximity reward {proximity:g} x (1 - gap / {env['rewards']['proximity_m']:g} m) "
+                  "(`env.rewards.proximity`)"]  # fmt: skip
     if train.get("stall_limit"):
         lines += [f"- training episodes ended after {train['stall_limit']} steps within 0.5 m, reward "
                   f"{train['stall_penalty']:g} (`train.stall_limit`)"]  # fmt: skip

@@ -98,3 +98,12 @@ def test_the_card_names_a_training_rule_that_ends_stalled_episodes():
     state["config"]["train"] |= {"stall_limit": 32, "stall_penalty": -15.0}
     assert describe_training(state)[1] == ("- training episodes ended after 32 steps within 0.5 m, reward -15 "
                                            "(`train.stall_limit`)")  # fmt: skip
+
+
+def test_the_card_names_the_training_env_s_collision_margin_and_proximity_reward():
+    env = {"collision_margin": 0.08, "rewards": {"proximity": -0.25, "proximity_m": 0.15}}
+    state = {"frames": 100, "updates": 3, "wall_time_s": 90.0, "config": {"train": {"num_workers": 2}, "env": env}}
+    assert describe_training(state)[1:3] == [
+        "- training crashes 8 cm before contact (`env.collision_margin`; evaluated at the true radius)",
+        "- proximity reward -0.25 x (1 - gap / 0.15 m) (`env.rewards.proximity`)",
+    ]
