@@ -29,13 +29,11 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
-from passing_margin import agent_env
+from passing_margin import agent_env, evaluate_config
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from tqdm import tqdm
 
-from abn_torchrl.config import CONF_DIR
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
 from abn_torchrl.evaluate import agent_name
@@ -124,11 +122,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, help="first episode seed (default: evaluate's)")
     parser.add_argument("--out", type=Path, default=Path("outputs/benchmarks/crash_views"))
     args = parser.parse_args()
-    torch.set_num_threads(1)  # as evaluate runs (torch_threads)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=["checkpoint=[]"])
-    first = args.seed if args.seed is not None else cfg.seed
-    seeds = range(first, first + args.episodes)
+    cfg, seeds = evaluate_config(args.seed, args.episodes)
     results = {}
     for spec in args.checkpoints:
         name, checkpoint = spec.split("=", 1) if "=" in spec else (agent_name(spec), spec)

@@ -35,6 +35,16 @@ from abn_torchrl.evaluate import agent_name, column_env, env_overrides
 CLOSE_M = (0.05, 0.10)
 
 
+def evaluate_config(first: int | None, episodes: int) -> tuple[object, range]:
+    """The evaluate app's config (no checkpoints) and ``episodes`` held-out seeds from ``first`` (default: the
+    app's); torch on one thread, as evaluate runs (``torch_threads``)."""
+    torch.set_num_threads(1)
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose(config_name="evaluate", overrides=["checkpoint=[]"])
+    start = first if first is not None else cfg.seed
+    return cfg, range(start, start + episodes)
+
+
 def agent_env(cfg, checkpoint: str | None) -> tuple[object, object]:
     """The seen column's env and the policy of a checkpoint (or, for ``None``, the env a baseline drives)."""
     overrides = env_overrides(cfg)
@@ -82,11 +92,7 @@ def main() -> None:
     parser.add_argument("--near", type=float, default=0.5, help="a trial passes clutter within this many metres")
     parser.add_argument("--out", type=Path, default=Path("outputs/benchmarks/passing_margin"))
     args = parser.parse_args()
-    torch.set_num_threads(1)  # as evaluate runs (torch_threads)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=["checkpoint=[]"])
-    first = args.seed if args.seed is not None else cfg.seed
-    seeds = range(first, first + args.episodes)
+    cfg, seeds = evaluate_config(args.seed, args.episodes)
     agents = [(spec.split("=", 1) if "=" in spec else (agent_name(spec), spec)) for spec in args.checkpoints]
     agents += [(name, None) for name in args.baselines]
     results = {}
