@@ -110,8 +110,8 @@ def crashes(env_cfg, policy, seeds: range, desc: str) -> list[dict]:
     return found
 
 
-def share(records: list[dict], key: str) -> str:
-    values = [r[key] for r in records if key in r]
+def share(values: list) -> str:
+    """The share of true ``values``, or "-" for none (e.g. an agent without the obstacle memory)."""
     return f"{np.mean(values):.2f}" if values else "-"
 
 
@@ -136,11 +136,13 @@ def main() -> None:
              "|---|---:|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
     for name, r in results.items():
         found = r["crashes"]
-        in_view = [{"v": c["pixels_in_last_view"] > 0, "e": c["earlier_views_with_item"] > 0} for c in found]
+        in_view = share([c["pixels_in_last_view"] > 0 for c in found])
+        seen_before = share([c["earlier_views_with_item"] > 0 for c in found])
+        held = share([c["memory_held_item"] for c in found if "memory_held_item" in c])
         gap = f"{100 * np.median([c['gap_m'] for c in found]):.1f}" if found else "-"
         median = f"{np.median([abs(c['contact_bearing_deg']) for c in found]):.0f}" if found else "-"
-        lines.append(f"| {name} | {len(found)} | {share(in_view, 'v')} | {share(in_view, 'e')} | {gap} | {median} | "
-                     f"{share(found, 'outside_fov')} | {share(found, 'memory_held_item')} |")  # fmt: skip
+        lines.append(f"| {name} | {len(found)} | {in_view} | {seen_before} | {gap} | {median} | "
+                     f"{share([c['outside_fov'] for c in found])} | {held} |")  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "crash_views.md").write_text("\n".join(lines) + "\n")
     (args.out / "crash_views.json").write_text(json.dumps({"machine": platform.node(), "agents": results}, indent=1))
