@@ -107,8 +107,17 @@ def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
     return make_q_actor(network).eval(), cfg
 
 
-# what the members of an ensemble may differ in: both shape training alone (evaluate sets collision_margin to 0)
-ENSEMBLE_FREE_ENV_KEYS = ("rewards", "collision_margin")
+# env keys that shape training alone, with the values a trained agent meets everywhere else: a training margin
+# crashes steps before contact, while evaluation, distillation, explanation and the demo crash at the true radius
+TRAINING_ONLY_ENV = {"collision_margin": 0.0}
+# what the members of an ensemble may differ in: both shape training alone
+ENSEMBLE_FREE_ENV_KEYS = ("rewards", *TRAINING_ONLY_ENV)
+
+
+def deployed_env(train_cfg: DictConfig) -> dict:
+    """The env config a checkpoint's agent acts in after training: its training env with
+    :data:`TRAINING_ONLY_ENV` applied."""
+    return OmegaConf.to_container(train_cfg.env, resolve=True) | TRAINING_ONLY_ENV
 
 
 def load_dqn_ensemble(paths: Sequence[str | Path]) -> tuple[torch.nn.Module, list[DictConfig]]:

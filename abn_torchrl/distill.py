@@ -18,7 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 from tensordict import TensorDictBase
 from torchrl.record import CSVLogger
 
-from abn_torchrl.agents import load_one_frame_dqn
+from abn_torchrl.agents import deployed_env, load_one_frame_dqn
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.checkpoint import save_checkpoint
@@ -87,7 +87,7 @@ def distill(cfg: DistillJob, run_dir: Path) -> dict:
     torch.set_num_threads(cfg.torch_threads)
     dqn, train_cfg = load_one_frame_dqn(cfg.dqn_checkpoint)
     dqn.requires_grad_(False)
-    env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
+    env_cfg = deployed_env(train_cfg)
     data = collect_dataset(dqn, env_cfg, cfg.distill.frames, cfg.distill.epsilon, cfg.seed)
     train, val = split_by_episode(data, cfg.distill.val_fraction, cfg.seed)
     branch, history = train_branch(dqn, train, val, cfg.distill, cfg.seed,

@@ -17,6 +17,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from abn_torchrl.agents import (
     checked_load,
+    deployed_env,
     load_branch,
     load_one_frame_dqn,
     load_segnet,
@@ -78,7 +79,7 @@ def real_demo(cfg: DemoJob, run_dir: Path) -> dict:
     dqn, train_cfg = load_one_frame_dqn(cfg.dqn_checkpoint)
     policy = make_explained_policy(dqn, load_branch(cfg.attention_checkpoint, dqn), cfg.map_variant)
     segnet, _ = load_segnet(cfg.real_proxy["segnet"])
-    env_cfg = OmegaConf.to_container(OmegaConf.merge(train_cfg.env, cfg.real_proxy["env"]), resolve=True)
+    env_cfg = OmegaConf.to_container(OmegaConf.merge(deployed_env(train_cfg), cfg.real_proxy["env"]), resolve=True)
     outcomes = {}
     for i, name in enumerate(cfg.layouts):
         env = make_real_proxy_env(env_cfg | {"layout": [name], "max_steps": cfg.max_steps}, segnet)

@@ -33,7 +33,7 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers import get_logger
 from tqdm import tqdm
 
-from abn_torchrl.agents import build_network, load_dqn, stored_config
+from abn_torchrl.agents import TRAINING_ONLY_ENV, build_network, load_dqn, stored_config
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
@@ -413,7 +413,7 @@ class PeriodicEvaluation:
 
     def __init__(self, cfg: DictConfig, env_cfg: dict, logger, checkpoints: Path, actor) -> None:
         # the env of ``actor`` and its candidates; crashes at the robot's own radius, as held-out trials do
-        self.env = carry_recurrent_state(make_env(env_cfg | {"collision_margin": 0.0}), actor)
+        self.env = carry_recurrent_state(make_env(env_cfg | TRAINING_ONLY_ENV), actor)
         self.seeds = [cfg.eval_seed + i for i in range(cfg.train.eval_episodes)]
         self.cfg, self.logger = cfg, logger
         self.best_path, self.candidates_dir = checkpoints / "best.pt", checkpoints / "candidates"

@@ -14,10 +14,9 @@ from __future__ import annotations
 import argparse
 
 import torch
-from omegaconf import OmegaConf
 from torch import nn
 
-from abn_torchrl.agents import load_dqn_network
+from abn_torchrl.agents import deployed_env, load_dqn_network
 from abn_torchrl.distillation import collect_dataset, split_by_episode
 from abn_torchrl.modules import AttentionBranch
 from abn_torchrl.objectives import AttentionBranchLoss
@@ -69,7 +68,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
     dqn, cfg = load_dqn_network(args.dqn)
-    data = collect_dataset(dqn, OmegaConf.to_container(cfg.env), args.frames, 0.05, args.seed)
+    data = collect_dataset(dqn, deployed_env(cfg), args.frames, 0.05, args.seed)
     train, val = split_by_episode(data, 0.1, args.seed)
     channels = data["dqn_features"].shape[1]
     print("| branch | train agreement | held-out agreement |\n|---|---:|---:|")

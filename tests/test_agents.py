@@ -1,10 +1,11 @@
-"""Checkpoint configs written before an option existed load with the value that reproduces how they were trained."""
+"""Checkpoint configs: options added since a checkpoint was written load with the value it was trained with, and a
+trained agent acts in its training env without the training-only shaping."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from abn_torchrl.agents import load_dqn_ensemble, stored_config
+from abn_torchrl.agents import deployed_env, load_dqn_ensemble, stored_config
 from abn_torchrl.checkpoint import load_checkpoint
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,3 +28,10 @@ def test_the_committed_semantic_seeds_read_the_same_observations_and_form_an_ens
     assert [stored_config(load_checkpoint(ROOT / path, "dqn")).env.frame_stack for path in paths] == [1, 1, 1]
     actor, configs = load_dqn_ensemble([str(ROOT / path) for path in paths])
     assert len(actor.module[0].module.members) == 3 and [c.env.input for c in configs] == ["semantic"] * 3
+
+
+def test_a_trained_agent_is_deployed_at_its_true_radius_in_its_training_env():
+    cfg = stored_config({"config": {"env": {"collision_margin": 0.08, "obstacle_memory": 24, "input": "semantic"}}})
+    env = deployed_env(cfg)
+    assert env["collision_margin"] == 0.0 and cfg.env.collision_margin == 0.08  # the stored config is kept
+    assert env["obstacle_memory"] == 24 and env["input"] == "semantic" and env["stall_meter"] == 0

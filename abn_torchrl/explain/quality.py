@@ -25,7 +25,7 @@ import torch
 from omegaconf import DictConfig, OmegaConf
 from tqdm import tqdm
 
-from abn_torchrl.agents import load_branch, load_one_frame_dqn
+from abn_torchrl.agents import deployed_env, load_branch, load_one_frame_dqn
 from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.config import StageJob
 from abn_torchrl.distillation import collect_dataset, split_by_episode, sweep_picks, train_branch
@@ -565,7 +565,7 @@ def explain(cfg: ExplainJob, run_dir: Path) -> dict:
         dqn, train_cfg = load_one_frame_dqn(run["dqn"])
         dqn.requires_grad_(False)
         branch = load_branch(run["branch"], dqn)
-        env_cfg = OmegaConf.to_container(train_cfg.env, resolve=True)
+        env_cfg = deployed_env(train_cfg)
         states = spread_states(dqn, env_cfg, e, cfg.seed)
         images, subgoals = states["image"], states["subgoal_features"]
         episodes[name] = states["collector", "traj_ids"].numpy()
