@@ -9,7 +9,9 @@ true map (clutter included) over its shortest way on the map the path was planne
 grid of ``envs.geodesic``, for the robot's centre). A ratio near 1 means the clutter can be passed beside the
 planned path; a large one that the way round leaves the path and its sub-goals for metres. And the planner's
 own detour: the RRT* path's length over the shortest way at the planner's inflation (robot radius plus
-planning margin), above 1 where RRT*'s budget ended on a longer way round than it had to take. The agents'
+planning margin), above 1 where RRT*'s budget ended on a longer way round than it had to take. And the room
+on the roomiest way: the largest clearance that the robot's centre can keep all the way from start to goal
+on the true map, less the robot's radius (the side room left at the way's narrowest point). The agents'
 ``navigation.json`` files (``python -m abn_torchrl.evaluate``) give each one's outcome per episode (``NAME=``
 renames a file's learned agent in the tables); each file's trials must be these episodes (their RRT* path
 lengths are checked). Writes ``detour_difficulty.md`` and ``.json`` to ``--out``.
@@ -26,6 +28,7 @@ from pathlib import Path
 import numpy as np
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
+from scipy import ndimage
 from tqdm import tqdm
 
 from abn_torchrl.config import CONF_DIR
@@ -34,12 +37,29 @@ from abn_torchrl.envs.evaluation import base_env
 from abn_torchrl.envs.geodesic import GeodesicDistance
 
 BINS = (0.0, 1.15, 1.5, 2.0, math.inf)  # ratio bins (a grid way can be a little longer than the RRT* path)
+# side-room bins in metres: clutter is placed so that 0.15 m remains (``env.clutter.reach_margin_m``)
+ROOM_BINS = (0.0, 0.2, 0.25, 0.3, 0.4, math.inf)
 
 
 def shortest_way(values: np.ndarray, clearance, start, goal, robot_radius: float) -> float:
     """The robot centre's geodesic distance from ``start`` to ``goal`` on a clearance grid."""
     grid = GeodesicDistance.from_clearance(values, clearance.xs, clearance.ys, robot_radius)
     return grid.at(grid.field(goal, grid.resolution), start)
+
+
+def roomiest_way_clearance(values: np.ndarray, clearance, start, goal) -> float:
+    """The largest clearance ``c`` such that cells of clearance >= ``c`` (8-connected) join the start's cell to the
+    goal's: the narrowest point of the roomiest way (bisected to a millimetre; the grid's cells, 2.5 cm, make it
+    up to half a cell narrower than the continuous way)."""
+    start, goal = (
+        (int(np.abs(clearance.ys - y).argmin()), int(np.abs(clearance.xs - x).argmin())) for x, y in (start, goal)
+    )
+    low, high = 0.0, float(min(values[start], values[goal]))
+    while high - low > 1e-3:
+        middle = (low + high) / 2
+        labels, _ = ndimage.label(values >= middle, structure=np.ones((3, 3)))
+        low, high = (middle, high) if labels[start] and labels[start] == labels[goal] else (low, middle)
+    return low
 
 
 def episode_detours(env_cfg: dict, seeds: range) -> list[dict]:
@@ -54,7 +74,11 @@ def episode_detours(env_cfg: dict, seeds: range) -> list[dict]:
         planned_on = episode.home.clearance_map  # in the sim columns the path is planned on the home without clutter
         clutter = episode.world.layout.clutter
         true_values = core.sampler.clutter.true_clearance(planned_on, clutter) if clutter else planned_on.values
+        grid = np.stack(np.meshgrid(planned_on.xs, planned_on.ys, indexing="xy"), axis=-1).reshape(-1, 2)
+        # exact beyond the reach that true_clearance recomputes (it only needs to tell where the robot fits)
+        exact = np.minimum(planned_on.values, episode.world.clutter_clearance(grid).reshape(planned_on.values.shape))
         start, goal = episode.start[:2], episode.goal
+        side_room = roomiest_way_clearance(exact, planned_on, start, goal) - radius
         on_map = shortest_way(planned_on.values, planned_on, start, goal, radius)
         on_true = shortest_way(true_values, planned_on, start, goal, radius)
         planner_shortest = shortest_way(planned_on.values, planned_on, start, goal, core.sampler.inflation)
@@ -62,7 +86,8 @@ def episode_detours(env_cfg: dict, seeds: range) -> list[dict]:
         rows.append({"seed": seed, "layout": episode.world.layout.name, "clutter": len(clutter),
                      "path_length_m": path_length, "shortest_on_map_m": on_map, "shortest_on_true_map_m": on_true,
                      "detour_ratio": on_true / on_map, "planner_shortest_m": planner_shortest,
-                     "path_excess": path_length / planner_shortest})  # fmt: skip
+                     "path_excess": path_length / planner_shortest,
+                     "roomiest_way_side_room_m": side_room})  # fmt: skip
     env.close()
     return rows
 
@@ -104,10 +129,12 @@ def agent_outcomes(
     return outcomes
 
 
-def table(title: str, values: np.ndarray, agents: dict[str, list[str]], learned: list[str]) -> list[str]:
-    """Markdown: every agent's successes per bin of ``values`` (one per episode), the learned camera agents' mean
-    success rate and how their trials in each bin ended."""
-    bins = [(low, high) for low, high in zip(BINS[:-1], BINS[1:], strict=True)]
+def table(
+    title: str, values: np.ndarray, agents: dict[str, list[str]], learned: list[str], edges: tuple[float, ...] = BINS
+) -> list[str]:
+    """Markdown: every agent's successes per bin of ``values`` (one per episode; bins between ``edges``), the
+    learned camera agents' mean success rate and how their trials in each bin ended."""
+    bins = [(low, high) for low, high in zip(edges[:-1], edges[1:], strict=True)]
     masks = [(values >= low) & (values < high) for low, high in bins]
     names = [f"{low:g}-{high:g}" if high < math.inf else f">= {low:g}" for low, high in bins]
     lines = [f"#### {title}", "", "| agent | " + " | ".join(f"{n} ({int(m.sum())} episodes)" for n, m in
@@ -155,12 +182,17 @@ def main() -> None:
                 learned += [name] * camera_agent
         report["columns"][column] = {"episodes": episodes, "agents": agents}
         lines.append(f"### {column} homes")
-        for key, title in (
-            ("detour_ratio", "by the clutter's detour: shortest way on the true map / on the planned-on map"),
-            ("path_excess", "by the planner's detour: RRT* path / shortest way at the planner's inflation"),
+        for key, title, edges in (
+            ("detour_ratio", "by the clutter's detour: shortest way on the true map / on the planned-on map", BINS),
+            ("path_excess", "by the planner's detour: RRT* path / shortest way at the planner's inflation", BINS),
+            (
+                "roomiest_way_side_room_m",
+                "by the side room on the roomiest way (m): its narrowest clearance less the robot's radius",
+                ROOM_BINS,
+            ),
         ):
             values = np.array([e[key] for e in episodes])
-            lines += ["", *table(title, values, agents, learned), "",
+            lines += ["", *table(title, values, agents, learned, edges), "",
                       f"Over the {len(values)} episodes: median {np.median(values):.2f}, 90th percentile "
                       f"{np.percentile(values, 90):.2f}, max {values.max():.2f}.", ""]  # fmt: skip
     args.out.mkdir(parents=True, exist_ok=True)
