@@ -8,7 +8,10 @@ evaluation marked ``stalled`` with the same checkpoint and episode seeds, and pr
 The seen and unseen columns replay in the checkpoint's own env config with the evaluate app's task (``TASK_KEYS``:
 the clutter, the sub-goal tracking and ``collision_margin`` 0, whatever the checkpoint trained with) and the
 column's homes; the real column is skipped. F = forward, L = turn left,
-R = turn right; the replayed trial must end as the evaluation's did, or the script says so.
+R = turn right; the replayed trial must end as the evaluation's did, or the script says so. For each stall it also
+says where the robot was stuck: the centre of its last 100 positions, the nearest clutter item's distance from
+there, and what lies on the straight line from there to the sub-goal it was tracking at the end (clutter, the
+home's walls or furniture, or nothing); a count of the three closes each column.
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ import collections
 import json
 from pathlib import Path
 
+import numpy as np
 import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
@@ -25,11 +29,46 @@ from omegaconf import OmegaConf
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.config import CONF_DIR
 from abn_torchrl.envs import make_env
-from abn_torchrl.envs.evaluation import rollout_episode, stalled, trajectory_poses
+from abn_torchrl.envs.evaluation import STALL_WINDOW_STEPS, base_env, rollout_episode, stalled, trajectory_poses
 from abn_torchrl.evaluate import env_overrides
 from abn_torchrl.modules import carry_recurrent_state
 
 ACTION_LETTERS = "FLR"
+
+
+def line_crosses(episode, radius: float, start: np.ndarray, end: np.ndarray) -> str:
+    """What the straight line from ``start`` to ``end`` comes nearer than ``radius`` to: ``clutter``, ``home``
+    (walls or furniture) or nothing (``clear``)."""
+    line = np.linspace(start, end, max(2, int(np.linalg.norm(end - start) / 0.02) + 1))
+    if (episode.world.clutter_clearance(line) < radius).any():
+        return "clutter"
+    return "home" if (episode.home.clearance(line) < radius).any() else "clear"
+
+
+def stuck_place(env, poses: np.ndarray) -> tuple[np.ndarray, float, str, float]:
+    """For the episode ``env`` just ran with ``poses`` (T + 1, 3): the centre of its last positions, the nearest
+    clutter item's distance from it, what the straight line from it to the current sub-goal crosses
+    (:func:`line_crosses`) and that sub-goal's distance."""
+    core = base_env(env).core
+    centre = poses[-STALL_WINDOW_STEPS:, :2].mean(axis=0)
+    subgoal = np.asarray(core.progress.subgoal, dtype=np.float64)
+    crosses = line_crosses(core.episode, core.config.robot_radius, centre, subgoal)
+    clutter_m = float(core.episode.world.clutter_clearance(centre[None])[0])
+    return centre, clutter_m, crosses, float(np.linalg.norm(subgoal - centre))
+
+
+def blocked_share(env, rollout, near_m: float) -> tuple[int, int]:
+    """Of the steps of the episode ``env`` just ran as ``rollout`` that began within ``near_m`` of clutter, how
+    many had clutter on the straight line to their sub-goal, and how many there were."""
+    core = base_env(env).core
+    poses, subgoals = rollout["pose"].numpy().astype(np.float64), rollout["subgoal"].numpy().astype(np.float64)
+    heading = poses[:, 2] + subgoals[:, 0]  # the sub-goal's bearing in the world frame, then its position
+    targets = poses[:, :2] + subgoals[:, 1:2] * np.stack([np.cos(heading), np.sin(heading)], axis=1)
+    near = core.episode.world.clutter_clearance(poses[:, :2]) < near_m
+    radius = core.config.robot_radius
+    starts, ends = poses[near, :2], targets[near]
+    blocked = sum(line_crosses(core.episode, radius, a, b) == "clutter" for a, b in zip(starts, ends, strict=True))
+    return blocked, int(near.sum())
 
 
 def main() -> None:
@@ -39,6 +78,9 @@ def main() -> None:
     parser.add_argument("--agent", help="the rows of this agent (needed when the file holds several)")
     parser.add_argument("--per-column", type=int, default=4, help="stalled trials replayed per column")
     parser.add_argument("--last", type=int, default=60, help="actions printed per trial")
+    parser.add_argument("--successes", type=int, default=0,
+                        help="successful trials replayed per column, for the share of their steps near clutter "
+                             "whose line to the sub-goal crosses it")  # fmt: skip
     args = parser.parse_args()
 
     policy, cfg = load_dqn(args.checkpoint)
@@ -56,15 +98,34 @@ def main() -> None:
         env = carry_recurrent_state(env, policy)
         stalls = [t for t in column["trials_detail"] if t.get("stalled")][: args.per_column]
         print(f"{column['column']}: {column['stalled_timeouts']} of {column['timeouts']} time-outs stalled")
+        lines_to_subgoal, stuck_clutter_m = collections.Counter(), []
         for trial in stalls:
             with torch.no_grad():
                 rollout = rollout_episode(env, policy, trial["seed"])
             actions = rollout["action"].argmax(-1) if rollout["action"].ndim > 1 else rollout["action"]
             tail = "".join(ACTION_LETTERS[a] for a in actions[-args.last :].tolist())
             counts = collections.Counter(ACTION_LETTERS[a] for a in actions[-100:].tolist())
-            same = len(rollout) == trial["steps"] and stalled(trajectory_poses(rollout))
+            poses = trajectory_poses(rollout)
+            same = len(rollout) == trial["steps"] and stalled(poses)
+            centre, clutter_m, crosses, subgoal_m = stuck_place(env, poses)
+            lines_to_subgoal[crosses] += 1
+            stuck_clutter_m.append(clutter_m)
             print(f"  {trial['layout']} seed {trial['seed']}: {tail}  last 100 {dict(counts)}"
                   f"{'' if same else '  (replay differs from the evaluation)'}")  # fmt: skip
+            print(f"    stuck at ({centre[0]:.2f}, {centre[1]:.2f}): nearest clutter {clutter_m:.2f} m, the sub-goal "
+                  f"{subgoal_m:.2f} m away, the line to it {crosses}")  # fmt: skip
+        print(f"  the line from where it was stuck to its sub-goal: {dict(lines_to_subgoal)}")
+        nearest = max(stuck_clutter_m, default=2.0)
+        blocked, steps = 0, 0
+        for trial in [t for t in column["trials_detail"] if t["success"]][: args.successes]:
+            with torch.no_grad():
+                counts = blocked_share(env, rollout_episode(env, policy, trial["seed"]), nearest)
+            blocked, steps = blocked + counts[0], steps + counts[1]
+        if steps:
+            print(
+                f"  beside it, {args.successes} successful trials: of their {steps} steps within {nearest:.2f} m of "
+                f"clutter (the farthest a stall was), {blocked / steps:.2f} had clutter on the line to the sub-goal"
+            )
 
 
 if __name__ == "__main__":
