@@ -2,6 +2,7 @@
 evaluation marked ``stalled`` with the same checkpoint and episode seeds, and prints each one's last actions.
 
     python benchmarks/stall_actions.py CHECKPOINT NAVIGATION_JSON [--agent NAME] [--per-column 4] [--last 60]
+                                        [--successes 0]
 
 ``NAVIGATION_JSON`` is the ``navigation.json`` that ``python -m abn_torchrl.evaluate checkpoint=CHECKPOINT`` wrote
 (``--agent``: its rows of that agent, when it holds several).
