@@ -118,13 +118,14 @@ def main() -> None:
         print(f"  the line from where it was stuck to its sub-goal: {dict(lines_to_subgoal)}")
         nearest = max(stuck_clutter_m, default=2.0)
         blocked, steps = 0, 0
-        for trial in [t for t in column["trials_detail"] if t["success"]][: args.successes]:
+        successes = [t for t in column["trials_detail"] if t["success"]][: args.successes]
+        for trial in successes:
             with torch.no_grad():
                 counts = blocked_share(env, rollout_episode(env, policy, trial["seed"]), nearest)
             blocked, steps = blocked + counts[0], steps + counts[1]
         if steps:
             print(
-                f"  beside it, {args.successes} successful trials: of their {steps} steps within {nearest:.2f} m of "
+                f"  beside it, {len(successes)} successful trials: of their {steps} steps within {nearest:.2f} m of "
                 f"clutter (the farthest a stall was), {blocked / steps:.2f} had clutter on the line to the sub-goal"
             )
 
