@@ -21,6 +21,7 @@ from pathlib import Path
 import hydra
 import numpy as np
 import torch
+from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, ListConfig, OmegaConf
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import EGreedyModule
@@ -79,6 +80,13 @@ def env_overrides(cfg: DictConfig) -> dict:
         raise ConfigError(f"env_overrides.{fixed[0]} cannot be overridden: {why}")  # fmt: skip
     env = OmegaConf.to_container(cfg.env, resolve=True)
     return {key: env[key] for key in TASK_KEYS} | extra
+
+
+def compose_config(overrides: Sequence[str] = ()) -> DictConfig:
+    """This app's config without checkpoints, composed outside a Hydra run (for benchmarks and scripts
+    that drive its columns), with ``overrides`` in Hydra's syntax."""
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name="evaluate", overrides=["checkpoint=[]", *overrides])
 
 
 def agent_name(path: str | Path) -> str:

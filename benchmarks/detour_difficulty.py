@@ -26,15 +26,14 @@ import platform
 from pathlib import Path
 
 import numpy as np
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from scipy import ndimage
 from tqdm import tqdm
 
-from abn_torchrl.config import CONF_DIR
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env
 from abn_torchrl.envs.geodesic import GeodesicDistance
+from abn_torchrl.evaluate import compose_config
 
 BINS = (0.0, 1.15, 1.5, 2.0, math.inf)  # ratio bins (a grid way can be a little longer than the RRT* path)
 # side-room bins in metres: clutter is placed so that 0.15 m remains (``env.clutter.reach_margin_m``)
@@ -163,8 +162,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2_000_000)
     parser.add_argument("--out", type=Path, default=Path("outputs/detour_difficulty"))
     args = parser.parse_args()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=["checkpoint=x"])
+    cfg = compose_config()
     seeds = range(args.seed, args.seed + args.episodes)
     report = {"machine": platform.node(), "seeds": [seeds.start, seeds.stop - 1], "columns": {}}
     lines = [f"Detour ratio: the shortest way from start to goal on the true map over that on the planned-on map "

@@ -15,14 +15,13 @@ import argparse
 import platform
 
 import numpy as np
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from abn_torchrl.config import CONF_DIR
 from abn_torchrl.envs import OracleFollower, make_env
 from abn_torchrl.envs.counterfactual import clutter_masks
 from abn_torchrl.envs.evaluation import base_env, rollout_episode
+from abn_torchrl.evaluate import compose_config
 
 BINS_M = (0.0, 0.15, 0.3, 0.6, 1.0)
 
@@ -48,8 +47,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2_000_000)
     parser.add_argument("overrides", nargs="*", help="env overrides, e.g. env.camera_fov_deg=120")
     args = parser.parse_args()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=["checkpoint=x", *args.overrides])
+    cfg = compose_config(args.overrides)
     env_cfg = OmegaConf.to_container(OmegaConf.merge(cfg.env, {"layout": list(cfg.homes.seen)}), resolve=True)
     env = make_env(env_cfg)
     recorder = Recorder(OracleFollower(env, base_env(env).config.turn_deg / 2), env)

@@ -21,16 +21,14 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from tqdm import tqdm
 
 from abn_torchrl.agents import load_dqn
-from abn_torchrl.config import CONF_DIR
 from abn_torchrl.envs import baseline_policy, make_env
 from abn_torchrl.envs.evaluation import base_env, run_trial
-from abn_torchrl.evaluate import agent_name, column_env, env_overrides
+from abn_torchrl.evaluate import agent_name, column_env, compose_config, env_overrides
 
 CLOSE_M = (0.05, 0.10)
 
@@ -39,8 +37,7 @@ def evaluate_config(first: int | None, episodes: int) -> tuple[object, range]:
     """The evaluate app's config (no checkpoints) and ``episodes`` held-out seeds from ``first`` (default: the
     app's); torch on one thread, as evaluate runs (``torch_threads``)."""
     torch.set_num_threads(1)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="evaluate", overrides=["checkpoint=[]"])
+    cfg = compose_config()
     start = first if first is not None else cfg.seed
     return cfg, range(start, start + episodes)
 

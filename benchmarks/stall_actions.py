@@ -24,14 +24,12 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from abn_torchrl.agents import load_dqn
-from abn_torchrl.config import CONF_DIR
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import STALL_WINDOW_STEPS, base_env, rollout_episode, stalled, trajectory_poses
-from abn_torchrl.evaluate import env_overrides
+from abn_torchrl.evaluate import compose_config, env_overrides
 from abn_torchrl.modules import carry_recurrent_state
 
 ACTION_LETTERS = "FLR"
@@ -85,8 +83,7 @@ def main() -> None:
     args = parser.parse_args()
 
     policy, cfg = load_dqn(args.checkpoint)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        task = env_overrides(compose(config_name="evaluate", overrides=["checkpoint=[]"]))
+    task = env_overrides(compose_config())
     rows = json.loads(Path(args.navigation_json).read_text())
     agents = sorted({row["agent"] for row in rows})
     if (args.agent is None and len(agents) > 1) or args.agent not in (None, *agents):

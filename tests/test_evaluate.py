@@ -16,6 +16,7 @@ from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
 from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.evaluate import (
     agent_name,
+    compose_config,
     env_overrides,
     evaluate_baseline,
     evaluate_checkpoint,
@@ -166,6 +167,12 @@ def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env(
     cfg = configured("checkpoint=checkpoints/dqn_semantic.pt", "+env_overrides.max_steps=7", "env.clutter.max_count=0")
     assert env_overrides(cfg) == {"clutter": OmegaConf.to_container(cfg.env.clutter), "subgoal_track_radius": 0.0,
                                   "collision_margin": 0.0, "max_steps": 7}  # fmt: skip
+
+
+def test_the_composed_config_has_no_checkpoint_and_takes_overrides_as_the_command_line_does():
+    cfg = compose_config(["env.clutter.max_count=1", "+env_overrides.max_steps=7"])
+    assert list(cfg.checkpoint) == [] and cfg.seed == configured("checkpoint=[]").seed
+    assert env_overrides(cfg)["clutter"]["max_count"] == 1 and env_overrides(cfg)["max_steps"] == 7
 
 
 def test_a_missing_checkpoint_is_one_clear_error(tmp_path, monkeypatch):
