@@ -73,6 +73,16 @@ def tiny_dqn_run(tmp_path_factory):
     return run
 
 
+@pytest.fixture(scope="session")
+def margin_dqn(tiny_dqn_run, tmp_path_factory):
+    """:func:`tiny_dqn_run`'s network, stored as if it had trained with ``env.collision_margin=0.08``."""
+    from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
+
+    stored = load_checkpoint(tiny_dqn_run, "dqn")
+    stored["config"]["env"]["collision_margin"] = 0.08
+    return save_checkpoint(tmp_path_factory.mktemp("margin_dqn") / "dqn.pt", stored)
+
+
 TINY_DISTILL = ["distill.frames=300", "distill.epochs=2", "distill.milestones=[1]", "maps.sweep_images=6",
                 "maps.gif_max_steps=4"]  # fmt: skip
 

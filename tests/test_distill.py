@@ -14,6 +14,7 @@ from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint
 from abn_torchrl.config import ConfigError
+from abn_torchrl.distill import DistillJob, distill
 from abn_torchrl.distill import validate as distill_validate
 from abn_torchrl.distillation import collect_dataset, split_by_episode, validation_metrics
 from abn_torchrl.modules import NavQNetwork
@@ -57,6 +58,21 @@ def test_the_same_seed_visits_the_same_states(tiny_dqn_run):
     assert torch.equal(visits[0]["action_value"], visits[1]["action_value"])
     other = collect_dataset(dqn, env_cfg, 60, 0.5, seed=3_000_124)
     assert not torch.equal(other["image"], visits[0]["image"])
+
+
+def test_a_dqn_trained_with_a_collision_margin_is_distilled_at_its_true_radius(
+    margin_dqn, compose_config, tmp_path, monkeypatch
+):
+    collected = []
+
+    def collect(dqn, env_cfg, *args):
+        collected.append(env_cfg)
+        raise KeyboardInterrupt  # the env is all this test reads
+
+    monkeypatch.setattr("abn_torchrl.distill.collect_dataset", collect)
+    with pytest.raises(KeyboardInterrupt):
+        distill(DistillJob.from_config(compose_config("distill", [f"dqn_checkpoint={margin_dqn}"])), tmp_path / "run")
+    assert collected[0]["collision_margin"] == 0.0 and collected[0]["input"] == "semantic"
 
 
 BAD = [("distill.lr=0", "distill.lr"), ("distill.map_variant=max", "map_variant"),

@@ -40,6 +40,23 @@ def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
             f"+runs.b.dqn={tiny_dqn_run}", f"+runs.b.branch={branch}"]  # fmt: skip
 
 
+def test_the_episodes_of_a_dqn_trained_with_a_collision_margin_run_at_its_true_radius(
+    compose_config, margin_dqn, tiny_distill_run, tmp_path, monkeypatch
+):
+    branch = tiny_distill_run[0] / "checkpoints" / "attention_branch.pt"
+    collected = []
+
+    def spread(dqn, env_cfg, *args):
+        collected.append(env_cfg)
+        raise KeyboardInterrupt  # the env is all this test reads
+
+    monkeypatch.setattr("abn_torchrl.explain.quality.spread_states", spread)
+    cfg = compose_config("explain", ["~runs", f"+runs.a.dqn={margin_dqn}", f"+runs.a.branch={branch}", *SMALL])
+    with pytest.raises(KeyboardInterrupt):
+        explain(ExplainJob.from_config(cfg), tmp_path)
+    assert collected[0]["collision_margin"] == 0.0
+
+
 @pytest.mark.slow
 def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_dqn_run, tiny_distill_run, tmp_path):
     cfg = compose_config("explain", runs(tiny_dqn_run, tiny_distill_run) + SMALL)
