@@ -46,7 +46,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 # (``train.save_replay`` changes no behaviour: the default, so that a resumed old run saves its buffer from then on).
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0,
-            "frame_stack": 1, "collision_margin": 0.0,
+            "frame_stack": 1, "collision_margin": 0.0, "replay_failed": 0.0,
             "rewards": {"progress": "euclidean", "proximity": 0.0, "proximity_m": 0.15}},
     "model": {"dueling": False, "recurrent_hidden": 0, "recurrent_skip": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
@@ -108,9 +108,10 @@ def load_dqn(path: str | Path) -> tuple[torch.nn.Module, DictConfig]:
 
 
 # env keys that shape training alone, with the values a trained agent meets everywhere else: a training margin
-# crashes steps before contact, while evaluation, distillation, explanation and the demo crash at the true radius
-TRAINING_ONLY_ENV = {"collision_margin": 0.0}
-# what the members of an ensemble may differ in: both shape training alone
+# crashes steps before contact, while evaluation, distillation, explanation and the demo crash at the true radius;
+# training may replay its failed episodes, the others draw theirs from the seeded stream alone
+TRAINING_ONLY_ENV = {"collision_margin": 0.0, "replay_failed": 0.0}
+# what the members of an ensemble may differ in: these shape training alone
 ENSEMBLE_FREE_ENV_KEYS = ("rewards", *TRAINING_ONLY_ENV)
 
 

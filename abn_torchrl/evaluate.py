@@ -64,7 +64,7 @@ RUN_CHECKPOINTS = ("dqn", "best")  # the file names train_dqn writes in a run fo
 COLUMNS = ("seen", "unseen", "real")  # sim look in the seen / unseen homes; the real proxy in the seen homes
 COLUMN_TITLES = {"seen": "Seen", "unseen": "Unseen", "real": "Real"}
 # the task every row is evaluated on, from this app's env config, whatever the agent trained on
-TASK_KEYS = ("clutter", "subgoal_track_radius", "collision_margin")
+TASK_KEYS = ("clutter", "subgoal_track_radius", "collision_margin", "replay_failed")
 
 
 def env_overrides(cfg: DictConfig) -> dict:

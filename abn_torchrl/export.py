@@ -41,6 +41,9 @@ def describe_training(state: dict) -> list[str]:
     if env.get("collision_margin"):
         lines += [f"- training crashes {100 * env['collision_margin']:g} cm before contact (`env.collision_margin`; "
                   "evaluated at the true radius)"]  # fmt: skip
+    if env.get("replay_failed"):
+        lines += [f"- a training reset replayed a failed episode with probability {env['replay_failed']:g} "
+                  "(`env.replay_failed`)"]  # fmt: skip
     proximity = env.get("rewards", {}).get("proximity")
     if proximity:
         lines += [f"- proximity reward {proximity:g} x (1 - gap / {env['rewards']['proximity_m']:g} m) "

@@ -560,6 +560,7 @@ class EnvSchema:
     obstacle_memory: int = MISSING
     obstacle_memory_range: float = MISSING
     obstacle_memory_map: bool = MISSING
+    replay_failed: float = MISSING
 
     def __post_init__(self) -> None:
         from abn_torchrl.envs.factory import split_env_config

@@ -166,7 +166,7 @@ def test_a_segnet_trained_with_another_camera_is_refused(tiny_dqn_run, tiny_segn
 def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env():
     cfg = configured("checkpoint=checkpoints/dqn_semantic.pt", "+env_overrides.max_steps=7", "env.clutter.max_count=0")
     assert env_overrides(cfg) == {"clutter": OmegaConf.to_container(cfg.env.clutter), "subgoal_track_radius": 0.0,
-                                  "collision_margin": 0.0, "max_steps": 7}  # fmt: skip
+                                  "collision_margin": 0.0, "replay_failed": 0.0, "max_steps": 7}  # fmt: skip
 
 
 def test_the_composed_config_has_no_checkpoint_and_takes_overrides_as_the_command_line_does():

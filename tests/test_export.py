@@ -100,10 +100,11 @@ def test_the_card_names_a_training_rule_that_ends_stalled_episodes():
                                            "(`train.stall_limit`)")  # fmt: skip
 
 
-def test_the_card_names_the_training_env_s_collision_margin_and_proximity_reward():
-    env = {"collision_margin": 0.08, "rewards": {"proximity": -0.25, "proximity_m": 0.15}}
+def test_the_card_names_the_training_env_s_collision_margin_failure_replay_and_proximity_reward():
+    env = {"collision_margin": 0.08, "replay_failed": 0.5, "rewards": {"proximity": -0.25, "proximity_m": 0.15}}
     state = {"frames": 100, "updates": 3, "wall_time_s": 90.0, "config": {"train": {"num_workers": 2}, "env": env}}
-    assert describe_training(state)[1:3] == [
+    assert describe_training(state)[1:4] == [
         "- training crashes 8 cm before contact (`env.collision_margin`; evaluated at the true radius)",
+        "- a training reset replayed a failed episode with probability 0.5 (`env.replay_failed`)",
         "- proximity reward -0.25 x (1 - gap / 0.15 m) (`env.rewards.proximity`)",
     ]

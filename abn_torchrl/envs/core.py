@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -24,6 +25,8 @@ FORWARD, TURN_LEFT, TURN_RIGHT = 0, 1, 2
 ACTION_NAMES = ("forward", "turn_left", "turn_right")
 PROGRESS_MEASURES = ("euclidean", "geodesic")
 HOME_DRAWS = 10  # homes drawn per reset before the sampler's error stands (a rare RRT* miss in a pool home)
+FAILED_KEPT = 256  # failed episodes an env keeps for ``replay_failed`` (the oldest are dropped beyond)
+REPLAY_STREAM = 0x5EED  # with the episode seed, seeds the coin of ``replay_failed`` apart from the episode stream
 
 
 @dataclass(frozen=True)
@@ -73,6 +76,10 @@ class HomeNavConfig:
     (:class:`~abn_torchrl.envs.obstacle_memory.ObstacleMemory`); 0 (the default) turns it off.
     ``obstacle_memory_map``: the memory starts each episode with the planner's map (walls and mapped
     furniture), so the camera adds only what the map lacks; a blind agent's memory is the map alone.
+    ``replay_failed``: with this probability a reset replays, instead of drawing the next episode, the
+    oldest episode this env failed (crash, time-out or an outside truncation) and has not replayed since:
+    Prioritized Level Replay (Jiang et al. 2021) with failure as the score. A training option (the
+    evaluation app and every trained agent's deployed env set it to 0); 0, the default, leaves the stream alone.
     """
 
     layout: tuple[str, ...] = ("living_room",)
@@ -106,6 +113,7 @@ class HomeNavConfig:
     obstacle_memory: int = 0
     obstacle_memory_range: float = 2.0
     obstacle_memory_map: bool = False
+    replay_failed: float = 0.0
 
     def __post_init__(self) -> None:
         layouts = (self.layout,) if isinstance(self.layout, str) else tuple(self.layout)
@@ -149,6 +157,8 @@ class HomeNavConfig:
                 raise ValueError(f"{name} must be a number, got {getattr(self, name)!r}")
         if not (_is_number(self.swap_prob) and 0 <= self.swap_prob <= 1):
             raise ValueError(f"swap_prob must be in [0, 1], got {self.swap_prob}")
+        if not (_is_number(self.replay_failed) and 0 <= self.replay_failed < 1):
+            raise ValueError(f"replay_failed must be a probability in [0, 1) (0: off), got {self.replay_failed!r}")
         bins = self.obstacle_memory
         if isinstance(bins, bool) or not isinstance(bins, int) or bins < 0:
             raise ValueError(f"obstacle_memory must be a number of bearing bins >= 0 (0: off), got {bins!r}")
@@ -254,6 +264,8 @@ class HomeNavCore:
         self._geodesic: GeodesicDistance | None = None
         self._geodesic_fields: dict[int, np.ndarray] = {}
         self.collided_with_clutter = False
+        self.succeeded = False
+        self.replaying = False
         self._steps = 0
         self.seed(seed)
 
@@ -277,29 +289,49 @@ class HomeNavCore:
         """Restart the episode stream: the resets after ``seed(s)`` are the same for the same ``s``."""
         self._rng = np.random.default_rng(seed)
         self._noise_rng = np.random.default_rng(self._rng.integers(2**63))
+        self._replay_rng = np.random.default_rng(None if seed is None else [seed, REPLAY_STREAM])
+        self._failed: deque[dict] = deque(maxlen=FAILED_KEPT)  # episode streams' states at failed episodes' draws
+        self._episode_state: dict | None = None
 
     def is_free(self, x: float, y: float) -> bool:
         """Whether the robot footprint centred at (x, y) touches no furniture, clutter or wall."""
         return bool(self._world.clearance(np.array([x, y]))[0] >= self.config.robot_radius)
 
-    def _new_worlds(self) -> tuple[World, World]:
+    def _new_worlds(self, rng: np.random.Generator) -> tuple[World, World]:
         """The next episode's world and the world its start, goal and path are planned on."""
         cfg = self.config
-        homes = self.homes[int(self._rng.integers(len(self.homes)))]
-        layout = homes[int(self._rng.integers(len(homes)))] if len(homes) > 1 else homes[0]
+        homes = self.homes[int(rng.integers(len(self.homes)))]
+        layout = homes[int(rng.integers(len(homes)))] if len(homes) > 1 else homes[0]
         nominal = self._worlds[id(layout)]
         if not (cfg.jitter_m or cfg.jitter_deg or cfg.swap_prob):
             return nominal, nominal
-        shifted = layout.randomized(self._rng, cfg.jitter_m, math.radians(cfg.jitter_deg), cfg.swap_prob)
+        shifted = layout.randomized(rng, cfg.jitter_m, math.radians(cfg.jitter_deg), cfg.swap_prob)
         world = World(shifted, cfg.robot_height)
         return world, nominal if cfg.plan_on_nominal_layout else world
 
+    def _episode_stream(self) -> np.random.Generator:
+        """The generator the next episode is drawn from: the stream's, or with ``replay_failed`` one set back
+        to where a failed episode was drawn (each failure is replayed once; failing again queues it again)."""
+        if not self.config.replay_failed:
+            return self._rng
+        if self._episode_state is not None and not self.succeeded:  # the last episode drawn since seed()
+            self._failed.append(self._episode_state)
+        self.replaying = bool(self._failed) and self._replay_rng.random() < self.config.replay_failed
+        rng = self._rng
+        if self.replaying:
+            rng = np.random.default_rng()
+            rng.bit_generator.state = self._failed.popleft()
+        self._episode_state = rng.bit_generator.state
+        return rng
+
     def reset(self) -> dict[str, np.ndarray]:
-        """Draw the next episode from the stream and return its first observation."""
+        """Draw the next episode from the stream (or replay a failed one, ``replay_failed``) and return its
+        first observation."""
+        rng = self._episode_stream()
         for draw in range(HOME_DRAWS):  # with several homes, one that yields no episode is passed over
-            world, plan_world = self._new_worlds()
+            world, plan_world = self._new_worlds(rng)
             try:
-                self.episode = self.sampler.sample(world, self._rng, plan_world)
+                self.episode = self.sampler.sample(world, rng, plan_world)
                 break
             except EpisodeError:
                 if len(self.layouts) == 1 or draw == HOME_DRAWS - 1:
@@ -323,6 +355,7 @@ class HomeNavCore:
             if cfg.obstacle_memory_map:
                 self.memory.add_map(self.episode.map.clearance)
         self.collided_with_clutter = False
+        self.succeeded = False
         self._steps = 0
         return self._output(collision=False, success=False)
 
@@ -362,6 +395,7 @@ class HomeNavCore:
             if success:
                 self.progress.index = len(self.episode.subgoals) - 1
                 reward += cfg.rewards.goal
+                self.succeeded = True
         self._steps += 1
         terminated = collision or success
         truncated = not terminated and self._steps >= cfg.max_steps

@@ -56,6 +56,9 @@ clutter:                     # unmapped obstacles added after planning: on no ma
   reach_margin_m: 0.15       # the goal stays reachable through gaps of 2 * (robot_radius + this): 0.74 m, wide
                              # enough for 0.25 m steps and 22.5 deg turns (0.04 left gaps no agent passed)
   max_tries: 30              # clutter draws per planned episode before start and goal are redrawn
+replay_failed: 0.0           # > 0 (training only; evaluation uses 0): the probability that a reset replays the oldest
+                             # episode this env failed and has not replayed since (Prioritized Level Replay, failure
+                             # as the score); 0: off, the episode stream alone
 subgoal_track_radius: 0.0    # > 0: a sub-goal also counts as passed once the robot, within this of the path, has driven
                              # past it along the path (0: off, see docs/env.md "Sub-goal tracking")
 obstacle_memory: 0           # > 0: this many bearing bins of what the camera's earlier views hit (a remembered range scan,

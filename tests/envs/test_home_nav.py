@@ -76,6 +76,34 @@ def test_set_seed_reproduces_start_goal_and_path():
     assert start_a != start_b
 
 
+def episodes_turning_in_place(env: HomeNavEnv, count: int) -> list[tuple[tuple, bool]]:
+    """(layout, start, goal) of ``count`` episodes that each time out turning, and whether each was a replay."""
+    drawn = []
+    for _ in range(count):
+        td = env.reset()
+        drawn.append(((env.episode.world.layout.name, env.episode.start, env.episode.goal), env.core.replaying))
+        while not td["done"].item():
+            td = act(env, td, 1)
+    return drawn
+
+
+def test_replay_failed_redraws_failed_episodes_and_leaves_the_stream_of_new_ones_alone():
+    plain = episodes_turning_in_place(HomeNavEnv(HOMES, seed=5, max_steps=2, **SMALL), 8)
+    replayed = episodes_turning_in_place(HomeNavEnv(HOMES, seed=5, max_steps=2, replay_failed=0.5, **SMALL), 8)
+    assert not any(again for _, again in plain)
+    fresh = [episode for episode, again in replayed if not again]
+    assert fresh == [episode for episode, _ in plain[: len(fresh)]]
+    replays = [i for i, (_, again) in enumerate(replayed) if again]
+    assert replays and all(replayed[i][0] in [episode for episode, _ in replayed[:i]] for i in replays)
+
+
+def test_replay_failed_never_replays_a_success():
+    env = HomeNavEnv(HOMES, seed=2, replay_failed=0.9, **SMALL)
+    assert follow_episode(env, 3)["next", "success"][-1].item()
+    env.reset()  # a failure would be replayed with probability 0.9 here
+    assert not env.core.replaying
+
+
 def test_start_and_goal_are_free_and_far_enough_apart():
     env = HomeNavEnv(HOMES, seed=1, **SMALL)
     for _ in range(10):
@@ -228,6 +256,7 @@ def test_invalid_actions_are_rejected(action):
         ({"image_size": -8}, ValueError, "image_size"),
         ({"appearance": "cartoon"}, ValueError, "appearance"),
         ({"forward_step": 0}, ValueError, "forward_step"),
+        ({"replay_failed": 1.0}, ValueError, "replay_failed must be a probability"),
         ({"laser": True}, TypeError, "unknown options"),
     ],
 )

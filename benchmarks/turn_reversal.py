@@ -1,0 +1,87 @@
+"""Do the stalls end if a greedy agent may not undo its last turn? (a measurement, not a test)
+
+    python benchmarks/turn_reversal.py CHECKPOINT [--columns seen unseen] [--trials 50] [--seed 2000000]
+                                       [--out DIR]
+
+A third of the margin agents' stalls are left-right two-cycles: turn one way, then back, for the rest of the
+episode (``stall_places.txt``). The same checkpoint drives the held-out trials of Table I's columns twice, as
+``python -m abn_torchrl.evaluate`` runs them (its own env config with the app's task): greedy, and greedy with
+the turn opposite to the last action masked (a left turn right after a right turn, and the reverse, can only
+return to the pose before it). Needs ``env.previous_action``. Writes ``turn_reversal.md`` and ``.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+from pathlib import Path
+
+import torch
+from omegaconf import OmegaConf
+
+from abn_torchrl.agents import load_dqn
+from abn_torchrl.envs.core import TURN_LEFT, TURN_RIGHT
+from abn_torchrl.evaluate import column_env, compose_config, env_overrides, evaluate_policy
+
+OPPOSITE_TURN = {TURN_LEFT: TURN_RIGHT, TURN_RIGHT: TURN_LEFT}
+
+
+class NoTurnReversal(torch.nn.Module):
+    """``actor``'s greedy action among those that do not undo its last turn (read from ``previous_action``,
+    newest first)."""
+
+    def __init__(self, actor: torch.nn.Module, n_actions: int = 3) -> None:
+        super().__init__()
+        self.actor, self.n_actions = actor, n_actions
+
+    def forward(self, tensordict):
+        tensordict = self.actor(tensordict)
+        last = tensordict.get("previous_action")[..., : self.n_actions]
+        values = tensordict.get("action_value").clone()
+        for turn, opposite in OPPOSITE_TURN.items():
+            values[..., opposite] = values[..., opposite].masked_fill(last[..., turn] > 0, float("-inf"))
+        tensordict.set("action", values.argmax(-1))
+        return tensordict
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("checkpoint")
+    parser.add_argument("--columns", nargs="+", default=["seen", "unseen"], choices=["seen", "unseen"])
+    parser.add_argument("--trials", type=int, default=50)
+    parser.add_argument("--seed", type=int, help="first episode seed (default: evaluate's)")
+    parser.add_argument("--out", type=Path, default=Path("outputs/benchmarks/turn_reversal"))
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    cfg = compose_config()
+    seed = cfg.seed if args.seed is None else args.seed
+    actor, train_cfg = load_dqn(args.checkpoint)
+    if not train_cfg.env.get("previous_action"):
+        parser.error(f"{args.checkpoint} was trained without env.previous_action: its last turn is not observed")
+    rows = {}
+    for rule, policy in (("greedy", actor), ("no turn reversal", NoTurnReversal(actor))):
+        for column in args.columns:
+            env_cfg = column_env(OmegaConf.merge(train_cfg.env, env_overrides(cfg)), column, cfg.homes, None)
+            result = evaluate_policy(rule.replace(" ", "_"), policy, env_cfg, column, args.trials, seed, 0, args.out)
+            rows[rule, column] = {k: result[k] for k in ("successes", "trials", "collisions", "clutter_collisions",
+                                                         "timeouts", "stalled_timeouts", "spl")}  # fmt: skip
+    lines = [f"{args.checkpoint}: greedy, and greedy without undoing the last turn; episodes {seed}-"
+             f"{seed + args.trials - 1}, on {platform.node()}.", "",
+             "| rule | column | successes | collisions (clutter) | time-outs (stalled) | SPL |",
+             "|---|---|---:|---:|---:|---:|"]  # fmt: skip
+    for (rule, column), r in rows.items():
+        collisions = f"{r['collisions']} ({r['clutter_collisions']})"
+        timeouts = f"{r['timeouts']} ({r['stalled_timeouts']})"
+        success = f"{r['successes']}/{r['trials']}"
+        lines.append(f"| {rule} | {column} | {success} | {collisions} | {timeouts} | {r['spl']:.2f} |")
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "turn_reversal.md").write_text("\n".join(lines) + "\n")
+    report = {"machine": platform.node(), "checkpoint": args.checkpoint, "first_seed": seed,
+              "rows": [{"rule": rule, "column": column, **r} for (rule, column), r in rows.items()]}  # fmt: skip
+    (args.out / "turn_reversal.json").write_text(json.dumps(report, indent=1))
+    print("\n".join(lines) + f"\n\nwritten to {args.out}")
+
+
+if __name__ == "__main__":
+    main()
