@@ -3,11 +3,12 @@
     python benchmarks/turn_reversal.py CHECKPOINT [--columns seen unseen] [--trials 50] [--seed 2000000]
                                        [--out DIR]
 
-A third of the margin agents' stalls are left-right two-cycles: turn one way, then back, for the rest of the
-episode (``stall_places.txt``). The same checkpoint drives the held-out trials of Table I's columns twice, as
-``python -m abn_torchrl.evaluate`` runs them (its own env config with the app's task): greedy, and greedy with
-the turn opposite to the last action masked (a left turn right after a right turn, and the reverse, can only
-return to the pose before it). Needs ``env.previous_action``. Writes ``turn_reversal.md`` and ``.json``.
+8 of v48's 28 held-out stalls turn in place for good, one way and then back (``stall_places.txt``: 6
+left-right two-cycles, 2 of two rights and two lefts). The same checkpoint drives the held-out trials of
+Table I's columns twice, as ``python -m abn_torchrl.evaluate`` runs them (its own env config with the app's
+task): greedy, and greedy with the turn opposite to the last action masked (a left turn right after a right
+turn, and the reverse, can only return to the pose before it). Needs ``env.previous_action``. Writes
+``turn_reversal.md`` and ``.json``.
 """
 
 from __future__ import annotations
