@@ -20,6 +20,9 @@ from pathlib import Path
 
 import torch
 from omegaconf import OmegaConf
+from tensordict.nn import TensorDictModule, TensorDictSequential
+from torchrl.data import Categorical
+from torchrl.modules import QValueModule
 
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.envs.core import TURN_LEFT, TURN_RIGHT
@@ -28,22 +31,19 @@ from abn_torchrl.evaluate import column_env, compose_config, env_overrides, eval
 OPPOSITE_TURN = {TURN_LEFT: TURN_RIGHT, TURN_RIGHT: TURN_LEFT}
 
 
-class NoTurnReversal(torch.nn.Module):
-    """``actor``'s greedy action among those that do not undo its last turn (read from ``previous_action``,
-    newest first)."""
+def no_turn_reversal(actor: torch.nn.Module, n_actions: int = 3) -> TensorDictSequential:
+    """``actor``, then torchrl's ``QValueModule`` choosing again among the actions that do not undo its last turn
+    (the mask read from ``previous_action``, newest first)."""
 
-    def __init__(self, actor: torch.nn.Module, n_actions: int = 3) -> None:
-        super().__init__()
-        self.actor, self.n_actions = actor, n_actions
-
-    def forward(self, tensordict):
-        tensordict = self.actor(tensordict)
-        last = tensordict.get("previous_action")[..., : self.n_actions]
-        values = tensordict.get("action_value").clone()
+    def allowed(previous: torch.Tensor) -> torch.Tensor:
+        last = previous[..., :n_actions] > 0
+        mask = torch.ones_like(last)
         for turn, opposite in OPPOSITE_TURN.items():
-            values[..., opposite] = values[..., opposite].masked_fill(last[..., turn] > 0, float("-inf"))
-        tensordict.set("action", values.argmax(-1))
-        return tensordict
+            mask[..., opposite] = ~last[..., turn]
+        return mask
+
+    mask = TensorDictModule(allowed, in_keys=["previous_action"], out_keys=["action_mask"])
+    return TensorDictSequential(actor, mask, QValueModule(spec=Categorical(n_actions), action_mask_key="action_mask"))
 
 
 def main() -> None:
@@ -61,7 +61,7 @@ def main() -> None:
     if not train_cfg.env.get("previous_action"):
         parser.error(f"{args.checkpoint} was trained without env.previous_action: its last turn is not observed")
     rows = {}
-    for rule, policy in (("greedy", actor), ("no turn reversal", NoTurnReversal(actor))):
+    for rule, policy in (("greedy", actor), ("no turn reversal", no_turn_reversal(actor))):
         for column in args.columns:
             env_cfg = column_env(OmegaConf.merge(train_cfg.env, env_overrides(cfg)), column, cfg.homes, None)
             result = evaluate_policy(rule.replace(" ", "_"), policy, env_cfg, column, args.trials, seed, 0, args.out)

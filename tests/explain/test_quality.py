@@ -16,6 +16,11 @@ from abn_torchrl.explain.quality import CURVES, SCORES, ExplainJob, curve_substr
 from abn_torchrl.explain.saliency import METHODS
 from abn_torchrl.transforms.segmentation import class_image
 
+
+class EnvRead(Exception):
+    """Stops the app once it has built the env config it collects in."""
+
+
 SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_states_per_episode=10",
          "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
@@ -48,11 +53,11 @@ def test_the_episodes_of_a_dqn_trained_with_a_collision_margin_run_at_its_true_r
 
     def spread(dqn, env_cfg, *args):
         collected.append(env_cfg)
-        raise KeyboardInterrupt  # the env is all this test reads
+        raise EnvRead  # the env is all this test reads
 
     monkeypatch.setattr("abn_torchrl.explain.quality.spread_states", spread)
     cfg = compose_config("explain", ["~runs", f"+runs.a.dqn={margin_dqn}", f"+runs.a.branch={branch}", *SMALL])
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(EnvRead):
         explain(ExplainJob.from_config(cfg), tmp_path)
     assert collected[0]["collision_margin"] == 0.0
 
