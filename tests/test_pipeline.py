@@ -9,7 +9,7 @@ from abn_torchrl.config import ConfigError
 from abn_torchrl.pipeline import validate
 
 
-@pytest.mark.parametrize("preset", ["quick", "paper", "clutter"])
+@pytest.mark.parametrize("preset", ["quick", "paper", "clutter", "memory_margin"])
 def test_presets_are_valid(compose_config, preset):
     check_config(compose_config("pipeline", [f"preset={preset}"]), validate)
 

@@ -48,7 +48,7 @@ def test_every_apps_default_config_passes_its_groups_schemas(app):
         assert isinstance(checked(GROUP_SCHEMAS[group], cfg[group], group), GROUP_SCHEMAS[group])
 
 
-@pytest.mark.parametrize("preset", ["quick", "paper", "clutter"])
+@pytest.mark.parametrize("preset", ["quick", "paper", "clutter", "memory_margin"])
 @pytest.mark.parametrize("app", ["abn_torchrl.train_dqn", "abn_torchrl.distill", "abn_torchrl.explain.__main__",
                                  "abn_torchrl.pipeline"])  # the apps with a preset group  # fmt: skip
 def test_every_app_takes_the_presets(app, preset):

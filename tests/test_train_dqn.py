@@ -627,6 +627,16 @@ def test_the_clutter_preset_is_the_recipe_of_the_committed_clutter_agent(compose
     assert cfg.train.lr == 2.5e-4 and cfg.train.eval_episodes == 20  # the paper preset's, under the recipe
 
 
+def test_the_memory_margin_preset_is_the_recipe_of_the_best_clutter_navigator(compose_config):
+    v48 = "outputs/reference/probes_clutter/v48_collision_margin/dqn_semantic_memory_margin.pt"
+    recipe = OmegaConf.to_container(stored_config(load_checkpoint(v48, "dqn")))
+    cfg = compose_config("train_dqn", ["preset=memory_margin"])
+    check_config(cfg, validate)
+    composed = OmegaConf.to_container(cfg, resolve=True)
+    for key in TRAINING_KEYS:
+        assert composed[key] == recipe[key], key
+
+
 def test_ray_collector_actors_must_fit_a_local_ray(compose_config):
     ray = ["train.collector=ray", "train.num_workers=2", "train.ray.num_cpus=1"]
     with pytest.raises(ConfigError, match=r"train\.ray\.num_cpus"):
