@@ -3,6 +3,8 @@ what a stored agent may run on (the episode seeds it trained on, the real proxy 
 
 from __future__ import annotations
 
+import hashlib
+import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -57,6 +59,35 @@ ADDED_OPTIONS = {
                         "pretrain_updates": 0},
               "teacher_labels": {"weight": 0.0, "margin": 0.8, "anneal_frames": 0, "forward_tolerance_m": 0.0}},
 }  # fmt: skip
+
+
+# a training config's keys that say what its run learns; RESUMABLE_KEYS of them say how long and how (and where) it
+# collects, not what it learns: a run continues under other values of those (train_dqn's resume check)
+TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
+RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "train.collector", "train.ray",
+                  "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames",
+                  "train.select_episodes", "train.select_last", "train.save_replay")  # fmt: skip
+SEED_KEYS = ("seed", "eval_seed")
+
+
+def _under(key: str, prefixes: Sequence[str]) -> bool:
+    return any(key == k or key.startswith(f"{k}.") for k in prefixes)
+
+
+def learning_config(cfg: Mapping) -> dict[str, object]:
+    """A training config's ``TRAINING_KEYS``, flat, without ``RESUMABLE_KEYS``: equal for two configs when a run of
+    one may continue under the other."""
+    training = flat_keys({key: cfg.get(key, "<unset>") for key in TRAINING_KEYS})
+    return {key: value for key, value in training.items() if not _under(key, RESUMABLE_KEYS)}
+
+
+def recipe_id(train_cfg: DictConfig) -> str:
+    """A short id of what a stored run learned under but for its seeds and the length of its run: checkpoints with
+    one id are seeds of one recipe (the training budget, ``train.frames``, counts as part of the recipe)."""
+    cfg = OmegaConf.to_container(train_cfg, resolve=True)
+    recipe = {key: value for key, value in learning_config(cfg).items() if not _under(key, SEED_KEYS)}
+    recipe["train.frames"] = cfg.get("train", {}).get("frames")
+    return hashlib.sha1(json.dumps(recipe, sort_keys=True, default=str).encode()).hexdigest()[:8]
 
 
 def _set_defaults(node: DictConfig, defaults: dict) -> None:

@@ -8,7 +8,8 @@ semantics) in the seen homes. Rows without a camera (``baselines``: the scripted
 and the oracle that plans on the true map as an upper bound; a blind DQN is a checkpoint with
 ``env.input=blind``) measure what the camera adds, and each
 checkpoint's camera reliance is measured on its seen trials. Writes ``navigation.json``,
-``navigation.md`` (Table I plus the all-trials statistics and the reliance table),
+``navigation.md`` (Table I plus the all-trials statistics, the mean over the checkpoints that are seeds of one
+recipe, and the reliance table),
 ``camera_reliance.png`` and top-down trajectory plots.
 """
 
@@ -32,6 +33,7 @@ from abn_torchrl.agents import (
     load_dqn,
     load_dqn_ensemble,
     load_segnet,
+    recipe_id,
     training_seeds,
     validate_real_proxy,
 )
@@ -210,7 +212,7 @@ def evaluate_checkpoint(
     name = (name or agent_name(path)) + (f"_eps{epsilon:g}" if epsilon else "")
     result = evaluate_policy(name, actor, env_cfg, column, trials, seed, plots_per_layout, run_dir, segnet, reliance,
                              epsilon)  # fmt: skip
-    members = {"ensemble": [str(member) for member in path]} if ensemble else {}
+    members = {"ensemble": [str(member) for member in path]} if ensemble else {"recipe": recipe_id(train_cfg)}
     return {"checkpoint": " + ".join(map(str, path)) if ensemble else str(path), **members, **result}
 
 
@@ -275,6 +277,39 @@ def navigation_table(results: list[dict], real_trials: int | None = None, extra:
     return "\n".join(lines) + "\n"
 
 
+def seeds_table(results: list[dict]) -> str:
+    """Markdown: a row per recipe that several of the checkpoints share (the same ``recipe`` id: trained under one
+    config but for the seed), with per column the mean success count over those seeds and its range, and the
+    mean collisions and SPL; a column that not every seed ran in is left out of the row. Empty without such a
+    recipe."""
+    recipes: dict[str, dict[str, dict]] = {}
+    for r in results:
+        if r.get("recipe"):
+            recipes.setdefault(r["recipe"], {}).setdefault(r["checkpoint"], {})[r["column"]] = r
+    recipes = {recipe: rows for recipe, rows in recipes.items() if len(rows) > 1}
+    if not recipes:
+        return ""
+    columns = [c for c in COLUMNS if any(c in row for rows in recipes.values() for row in rows.values())]
+
+    def successes(column_rows: list[dict]) -> str:
+        counts = [r["successes"] for r in column_rows]
+        return f"{np.mean(counts):.1f}/{column_rows[0]['trials']} ({min(counts)}-{max(counts)})"
+
+    metrics = [("success, mean (range)", successes),
+               ("collisions", lambda rows: f"{np.mean([r['collisions'] for r in rows]):.1f}"),
+               ("SPL", lambda rows: f"{np.mean([r['spl'] for r in rows]):.2f}")]  # fmt: skip
+    header = [f"{name} {COLUMN_TITLES[column]}" for name, _ in metrics for column in columns]
+    lines = ["| Input | seeds | agents | " + " | ".join(header) + " |", "|---|---:|---|" + "---:|" * len(header)]
+    for rows in recipes.values():
+        first = next(iter(next(iter(rows.values())).values()))
+        by_column = {column: [row[column] for row in rows.values() if column in row] for column in columns}
+        line = [INPUT_NAMES.get(first["input"], first["input"]), str(len(rows)),
+                ", ".join(next(iter(row.values()))["agent"] for row in rows.values())]  # fmt: skip
+        line += [cell(by_column[c]) if len(by_column[c]) == len(rows) else "-" for _, cell in metrics for c in columns]
+        lines.append("| " + " | ".join(line) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def reliance_table(results: list[dict]) -> str:
     """Markdown: per agent, the camera reliance measured on its seen-column trials."""
     lines = ["| agent | input | states with clutter in view | action changes without it | camera reliance (95 % CI) |",
@@ -308,6 +343,10 @@ def write_navigation(results: list[dict], run_dir: Path, trials: int, seed: int,
     else:
         table = f"Navigation: {trials} trials per agent and column, {seeds}. Homes: {homes}.\n\n"
         table += navigation_table(results, extra=True)
+    seeds_rows = seeds_table(results)
+    if seeds_rows:
+        table += (f"\nAcross training seeds: the checkpoints trained under one config but for the seed, over all "
+                  f"{trials} trials of each column.\n\n" + seeds_rows)  # fmt: skip
     if any("camera_reliance" in r for r in results):
         measured = [r for r in results if "camera_reliance" in r]
         table += ("\nCamera reliance (seen homes): of the states with unmapped clutter in view nearer than "

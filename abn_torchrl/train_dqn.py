@@ -33,12 +33,18 @@ from torchrl.objectives import DQNLoss, HardUpdate, SoftUpdate
 from torchrl.record.loggers import get_logger
 from tqdm import tqdm
 
-from abn_torchrl.agents import TRAINING_ONLY_ENV, build_network, load_dqn, stored_config
+from abn_torchrl.agents import (
+    TRAINING_ONLY_ENV,
+    build_network,
+    learning_config,
+    load_dqn,
+    stored_config,
+)
 from abn_torchrl.app import run_app
 from abn_torchrl.atomic import copy_atomic, write_text_atomic
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, load_state, save_checkpoint
 from abn_torchrl.collectors import CollectorError, collect, make_collector, sync_weights
-from abn_torchrl.config import CONF_DIR, ConfigError, flat_keys
+from abn_torchrl.config import CONF_DIR, ConfigError
 from abn_torchrl.data import (
     LOSS_MASK_KEY,
     ProportionalSampler,
@@ -78,13 +84,7 @@ CURVES = ["train_episode_return", "train_success_rate", "train_collision_rate", 
 SCALARS_OF_UPDATE = {"train_loss": "loss", "teacher_loss": "loss_teacher", "demo_agreement": "demo_agreement",
                      "teacher_agreement": "teacher_agreement"}  # fmt: skip
 TEACHER_KEY = "teacher_action"  # the geodesic teacher's action, with train.teacher_labels
-# a re-run in a run folder resumes its checkpoint only under the same training config (these keys) up to
-# RESUMABLE_KEYS: the length of the run and how (and where) it collects, not what it learns (``check_same_run``)
-TRAINING_KEYS = ("seed", "eval_seed", "env", "model", "train")
 SELECTION_SEED_OFFSET = 500_000  # the final selection's episodes: eval_seed + this + i, apart from the periodic ones
-RESUMABLE_KEYS = ("train.frames", "train.max_minutes", "train.num_workers", "train.collector", "train.ray",
-                  "train.torch_threads", "train.eval_every_frames", "train.checkpoint_every_frames",
-                  "train.select_episodes", "train.select_last", "train.save_replay")  # fmt: skip
 
 
 def validate(cfg: DictConfig) -> None:
@@ -157,10 +157,6 @@ def resolve_resume(cfg: DictConfig, run_dir: Path) -> Path | None:
     return own if own.is_file() else None
 
 
-def _resumable(key: str) -> bool:
-    return any(key == k or key.startswith(f"{k}.") for k in RESUMABLE_KEYS)
-
-
 def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
     """Refuse to continue the run folder's own checkpoint under another config.
 
@@ -169,10 +165,7 @@ def check_same_run(cfg: DictConfig, stored: dict, checkpoint: Path) -> None:
     whose job number restarted at 0 in a fixed ``hydra.sweep.dir``) would otherwise take over another
     run's weights, optimiser and results. ``TRAINING_KEYS`` are compared, except ``RESUMABLE_KEYS``.
     """
-    current = OmegaConf.to_container(cfg, resolve=True)
-    stored = {key: stored.get(key, "<unset>") for key in TRAINING_KEYS}
-    old, new = flat_keys(stored), flat_keys({key: current.get(key, "<unset>") for key in TRAINING_KEYS})
-    old, new = ({k: v for k, v in d.items() if not _resumable(k)} for d in (old, new))
+    old, new = learning_config(stored), learning_config(OmegaConf.to_container(cfg, resolve=True))
     differ = sorted(k for k in old.keys() | new.keys() if old.get(k, "<unset>") != new.get(k, "<unset>"))
     if differ:
         shown = ", ".join(f"{k} ({old.get(k, '<unset>')!r} -> {new.get(k, '<unset>')!r})" for k in differ[:6])

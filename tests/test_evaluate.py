@@ -8,6 +8,7 @@ import re
 import sys
 
 import pytest
+import torch
 from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
@@ -238,3 +239,30 @@ def test_ensemble_members_may_differ_in_their_rewards_and_collision_margin_alone
         check_config(configured(*sim, f"+ensembles.pair=[{checkpoint},{other_task}]"), validate)
     with pytest.raises(ConfigError, match=r"ensembles\.solo must be a list of at least two dqn checkpoints"):
         check_config(configured(*sim, f"+ensembles.solo=[{checkpoint}]"), validate)
+
+
+def test_checkpoints_that_are_seeds_of_one_recipe_get_a_row_of_their_mean(tiny_dqn_run, tmp_path, monkeypatch):
+    paths = []
+    for name, seed, lr, always_forward in (("seed_a", 0, None, False), ("seed_b", 1000, None, True),
+                                           ("other_lr", 0, 1e-3, False)):  # fmt: skip
+        stored = load_checkpoint(tiny_dqn_run / "checkpoints" / "dqn.pt", "dqn")
+        stored["config"]["seed"] = seed
+        stored["config"]["train"]["lr"] = lr or stored["config"]["train"]["lr"]
+        if always_forward:  # another network, so that the seeds' rows differ
+            stored["loss"]["value_network_params.module.0.module.head.5.bias"] = torch.tensor([1e3, 0.0, 0.0])
+        paths.append(str(save_checkpoint(tmp_path / f"{name}.pt", stored)))
+    args = [f"checkpoint=[{','.join(paths)}]", "baselines=[]", "columns=[seen]", "homes.seen=[living_room]",
+            "trials=3", "trajectory_plots_per_layout=0", f"hydra.run.dir={tmp_path / 'eval'}"]  # fmt: skip
+    monkeypatch.setattr(sys, "argv", ["evaluate", *args])
+    evaluate_main()
+    rows = {r["agent"]: r for r in json.loads((tmp_path / "eval" / "navigation.json").read_text())}
+    assert rows["seed_a"]["recipe"] == rows["seed_b"]["recipe"] != rows["other_lr"]["recipe"]
+    a, b = rows["seed_a"], rows["seed_b"]
+    assert a["collisions"] != b["collisions"]
+    table = (tmp_path / "eval" / "navigation.md").read_text().split("Across training seeds")[1]
+    (row,) = [line for line in table.splitlines() if line.startswith("| Semantic")]
+    low, high = sorted([a["successes"], b["successes"]])
+    assert [cell.strip() for cell in row.strip("|").split("|")] == [
+        "Semantic Segmentation", "2", "seed_a, seed_b", f"{(a['successes'] + b['successes']) / 2:.1f}/3 ({low}-{high})",
+        f"{(a['collisions'] + b['collisions']) / 2:.1f}", f"{(a['spl'] + b['spl']) / 2:.2f}",
+    ]  # fmt: skip

@@ -14,7 +14,7 @@ from omegaconf import OmegaConf
 from torchrl.envs.utils import step_mdp
 from torchrl.modules import set_recurrent_mode
 
-from abn_torchrl.agents import load_dqn, load_dqn_network, load_one_frame_dqn, stored_config
+from abn_torchrl.agents import TRAINING_KEYS, load_dqn, load_dqn_network, load_one_frame_dqn, stored_config
 from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from abn_torchrl.config import ConfigError
@@ -25,7 +25,6 @@ from abn_torchrl.explain.__main__ import validate as validate_explain
 from abn_torchrl.export import describe_training
 from abn_torchrl.modules import recurrent_state_transforms
 from abn_torchrl.train_dqn import (
-    TRAINING_KEYS,
     Learner,
     PeriodicEvaluation,
     TrainState,
