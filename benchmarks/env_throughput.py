@@ -1,6 +1,6 @@
 """Env throughput, side by side in one run: raw SAPIEN render rate (the ceiling), HomeNavEnv steps/s
-with the semantic sensor, without and with the obstacle memory (``env.obstacle_memory``), and torchrl
-collection frames/s with 1 and 2 worker processes.
+with the semantic sensor, without and with the obstacle memory (``env.obstacle_memory``), with the memory
+for the rgb and depth sensors too, and torchrl collection frames/s with 1 and 2 worker processes.
 
     python benchmarks/env_throughput.py [--frames 3000] [--repeats 5] [--out docs/performance.md]
 
@@ -24,6 +24,7 @@ from abn_torchrl.envs import HomeNavEnv, make_env
 
 ENV_CFG = {"input": "semantic", "layout": ["living_room"], "image_size": 64}
 MEMORY_BINS = 24
+MEMORY_SENSORS = ("semantic", "rgb", "depth")  # the inputs timed with the memory
 
 
 def render_rate(env: HomeNavEnv, poses: list[tuple[float, float, float]]) -> float:
@@ -91,20 +92,23 @@ def main() -> None:
 
     options = {k: v for k, v in ENV_CFG.items() if k != "input"}
     env = HomeNavEnv(**options, sensors=("semantic",), seed=0)
-    with_memory = HomeNavEnv(**options, sensors=("semantic",), obstacle_memory=MEMORY_BINS, seed=0)
+    with_memory = {sensor: HomeNavEnv(**options, sensors=(sensor,), obstacle_memory=MEMORY_BINS, seed=0)
+                   for sensor in MEMORY_SENSORS}  # fmt: skip
     rng = np.random.default_rng(0)
-    for warm in (env, with_memory):
+    for warm in (env, *with_memory.values()):
         env_rate(warm, 200, rng)  # warm-up: first render of the scene
-    render, steps, memory_steps = [], [], []
-    for _ in range(args.repeats):  # in turns, so that both see the same machine load
+    render, steps, memory_steps = [], [], {sensor: [] for sensor in MEMORY_SENSORS}
+    for _ in range(args.repeats):  # in turns, so that all see the same machine load
         rate, poses = env_rate(env, args.frames, rng)
         steps.append(rate)
         render.append(render_rate(env, poses))
-        memory_steps.append(env_rate(with_memory, args.frames, rng)[0])
+        for sensor, memory_env in with_memory.items():
+            memory_steps[sensor].append(env_rate(memory_env, args.frames, rng)[0])
     one = [collector_rate(1, args.frames) for _ in range(args.repeats)]
     two = [collector_rate(2, args.frames) for _ in range(args.repeats)]
 
-    runs = {"render": render, "env": steps, "memory": memory_steps, "c1": one, "c2": two}
+    memory_runs = {f"memory_{sensor}": rates for sensor, rates in memory_steps.items()}
+    runs = {"render": render, "env": steps, **memory_runs, "c1": one, "c2": two}
     med = {name: statistics.median(v) for name, v in runs.items()}
     listed = {name: ", ".join(f"{v:.0f}" for v in values) for name, values in runs.items()}
     table = "\n".join(
@@ -116,12 +120,21 @@ def main() -> None:
             "|---|---:|---|",
             f"| raw SAPIEN render, same camera and poses | {med['render']:.0f} | {listed['render']} |",
             f"| `HomeNavEnv.step` (semantic) | {med['env']:.0f} | {listed['env']} |",
-            f"| `HomeNavEnv.step` (semantic, memory {MEMORY_BINS} bins) | {med['memory']:.0f} | {listed['memory']} |",
+            *(
+                f"| `HomeNavEnv.step` ({sensor}, memory {MEMORY_BINS} bins) | {med[f'memory_{sensor}']:.0f} | "
+                f"{listed[f'memory_{sensor}']} |"
+                for sensor in MEMORY_SENSORS
+            ),
             f"| torchrl `Collector`, 1 process | {med['c1']:.0f} | {listed['c1']} |",
             f"| torchrl `MultiSyncCollector`, 2 workers | {med['c2']:.0f} | {listed['c2']} |",
             "",
             f"- env steps/s / raw render rate: **{med['env'] / med['render']:.2f}** (target >= 0.8)",
-            f"- env steps/s with the obstacle memory / without: **{med['memory'] / med['env']:.2f}**",
+            f"- env steps/s with the obstacle memory / without: **{med['memory_semantic'] / med['env']:.2f}**",
+            *(
+                f"- {sensor} / semantic steps/s, both with the memory: "
+                f"**{med[f'memory_{sensor}'] / med['memory_semantic']:.2f}**"
+                for sensor in MEMORY_SENSORS[1:]
+            ),
             f"- 2 workers / 1 process: **{med['c2'] / med['c1']:.2f}** (target >= 1.7)",
         ]
     )
