@@ -212,7 +212,8 @@ def evaluate_checkpoint(
     name = (name or agent_name(path)) + (f"_eps{epsilon:g}" if epsilon else "")
     result = evaluate_policy(name, actor, env_cfg, column, trials, seed, plots_per_layout, run_dir, segnet, reliance,
                              epsilon)  # fmt: skip
-    members = {"ensemble": [str(member) for member in path]} if ensemble else {"recipe": recipe_id(train_cfg)}
+    members = ({"ensemble": [str(member) for member in path]} if ensemble
+               else {"recipe": recipe_id(train_cfg), "train_seed": train_cfg.seed})  # fmt: skip
     return {"checkpoint": " + ".join(map(str, path)) if ensemble else str(path), **members, **result}
 
 
@@ -278,15 +279,21 @@ def navigation_table(results: list[dict], real_trials: int | None = None, extra:
 
 
 def seeds_table(results: list[dict]) -> str:
-    """Markdown: a row per recipe that several of the checkpoints share (the same ``recipe`` id: trained under one
-    config but for the seed), with per column the mean success count over those seeds and its range, and the
-    mean collisions and SPL; a column that not every seed ran in is left out of the row. Empty without such a
-    recipe."""
+    """Markdown: a row per recipe that several of the checkpoints share with different seeds (the same ``recipe``
+    id: trained under one config but for the seed), with per column the mean success count over those seeds and
+    its range, and the mean collisions and SPL; a column that not every seed ran in is left out of the row. A
+    recipe two of whose checkpoints share a seed (one run's ``best.pt`` and last weights) gets no row. Empty
+    without such a recipe."""
     recipes: dict[str, dict[str, dict]] = {}
     for r in results:
         if r.get("recipe"):
             recipes.setdefault(r["recipe"], {}).setdefault(r["checkpoint"], {})[r["column"]] = r
-    recipes = {recipe: rows for recipe, rows in recipes.items() if len(rows) > 1}
+    seeds = {
+        recipe: [next(iter(row.values()))["train_seed"] for row in rows.values()] for recipe, rows in recipes.items()
+    }
+    recipes = {
+        recipe: rows for recipe, rows in recipes.items() if len(rows) > 1 and len(set(seeds[recipe])) == len(rows)
+    }
     if not recipes:
         return ""
     columns = [c for c in COLUMNS if any(c in row for rows in recipes.values() for row in rows.values())]

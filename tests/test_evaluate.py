@@ -243,8 +243,13 @@ def test_ensemble_members_may_differ_in_their_rewards_and_collision_margin_alone
 
 def test_checkpoints_that_are_seeds_of_one_recipe_get_a_row_of_their_mean(tiny_dqn_run, tmp_path, monkeypatch):
     paths = []
-    for name, seed, lr, always_forward in (("seed_a", 0, None, False), ("seed_b", 1000, None, True),
-                                           ("other_lr", 0, 1e-3, False)):  # fmt: skip
+    runs = (
+        ("seed_a", 0, None, False),
+        ("seed_b", 1000, None, True),
+        ("other_lr", 0, 1e-3, False),
+        ("other_lr_again", 0, 1e-3, True),
+    )  # the last two: one run's two checkpoints, no seeds of a recipe
+    for name, seed, lr, always_forward in runs:
         stored = load_checkpoint(tiny_dqn_run / "checkpoints" / "dqn.pt", "dqn")
         stored["config"]["seed"] = seed
         stored["config"]["train"]["lr"] = lr or stored["config"]["train"]["lr"]
@@ -257,6 +262,7 @@ def test_checkpoints_that_are_seeds_of_one_recipe_get_a_row_of_their_mean(tiny_d
     evaluate_main()
     rows = {r["agent"]: r for r in json.loads((tmp_path / "eval" / "navigation.json").read_text())}
     assert rows["seed_a"]["recipe"] == rows["seed_b"]["recipe"] != rows["other_lr"]["recipe"]
+    assert rows["other_lr"]["recipe"] == rows["other_lr_again"]["recipe"]
     a, b = rows["seed_a"], rows["seed_b"]
     assert a["collisions"] != b["collisions"]
     table = (tmp_path / "eval" / "navigation.md").read_text().split("Across training seeds")[1]
