@@ -284,19 +284,18 @@ def seeds_table(results: list[dict]) -> str:
     its range, and the mean collisions and SPL; a column that not every seed ran in is left out of the row. A
     recipe two of whose checkpoints share a seed (one run's ``best.pt`` and last weights) gets no row. Empty
     without such a recipe."""
-    recipes: dict[str, dict[str, dict]] = {}
+    by_recipe: dict[str, list[dict]] = {}
     for r in results:
-        if r.get("recipe"):
-            recipes.setdefault(r["recipe"], {}).setdefault(r["checkpoint"], {})[r["column"]] = r
-    seeds = {
-        recipe: [next(iter(row.values()))["train_seed"] for row in rows.values()] for recipe, rows in recipes.items()
-    }
-    recipes = {
-        recipe: rows for recipe, rows in recipes.items() if len(rows) > 1 and len(set(seeds[recipe])) == len(rows)
-    }
+        if "recipe" in r:
+            by_recipe.setdefault(r["recipe"], []).append(r)
+    recipes = []  # per recipe: its checkpoints' seeds and rows
+    for rows in by_recipe.values():
+        seeds = {r["checkpoint"]: r["train_seed"] for r in rows}
+        if len(seeds) > 1 and len(set(seeds.values())) == len(seeds):
+            recipes.append((seeds, rows))
     if not recipes:
         return ""
-    columns = [c for c in COLUMNS if any(c in row for rows in recipes.values() for row in rows.values())]
+    columns = [c for c in COLUMNS if any(r["column"] == c for _, rows in recipes for r in rows)]
 
     def successes(column_rows: list[dict]) -> str:
         counts = [r["successes"] for r in column_rows]
@@ -307,12 +306,11 @@ def seeds_table(results: list[dict]) -> str:
                ("SPL", lambda rows: f"{np.mean([r['spl'] for r in rows]):.2f}")]  # fmt: skip
     header = [f"{name} {COLUMN_TITLES[column]}" for name, _ in metrics for column in columns]
     lines = ["| Input | seeds | agents | " + " | ".join(header) + " |", "|---|---:|---|" + "---:|" * len(header)]
-    for rows in recipes.values():
-        first = next(iter(next(iter(rows.values())).values()))
-        by_column = {column: [row[column] for row in rows.values() if column in row] for column in columns}
-        line = [INPUT_NAMES.get(first["input"], first["input"]), str(len(rows)),
-                ", ".join(next(iter(row.values()))["agent"] for row in rows.values())]  # fmt: skip
-        line += [cell(by_column[c]) if len(by_column[c]) == len(rows) else "-" for _, cell in metrics for c in columns]
+    for seeds, rows in recipes:
+        agents = {r["checkpoint"]: r["agent"] for r in rows}
+        by_column = {column: [r for r in rows if r["column"] == column] for column in columns}
+        line = [INPUT_NAMES.get(rows[0]["input"], rows[0]["input"]), str(len(seeds)), ", ".join(agents.values())]
+        line += [cell(by_column[c]) if len(by_column[c]) == len(seeds) else "-" for _, cell in metrics for c in columns]
         lines.append("| " + " | ".join(line) + " |")
     return "\n".join(lines) + "\n"
 
