@@ -7,11 +7,20 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from omegaconf import OmegaConf
+from hydra import compose, initialize_config_dir
+from omegaconf import DictConfig, OmegaConf
 
 CONF_DIR = Path(__file__).resolve().parents[1] / "conf"
 # ${abn.sum:a,b,...} in the configs: e.g. the Slurm launcher's cpus_per_task = train.num_workers + 1
 OmegaConf.register_new_resolver("abn.sum", lambda *values: sum(values), replace=True)
+
+
+def compose_app(name: str, overrides: Iterable[str] = (), return_hydra_config: bool = False) -> DictConfig:
+    """The config of the app ``name`` (a file of ``conf/``, e.g. ``train_dqn``) composed outside a Hydra run,
+    with ``overrides`` in Hydra's syntax (and the ``hydra`` node if ``return_hydra_config``): for benchmarks,
+    scripts and tests."""
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        return compose(config_name=name, overrides=list(overrides), return_hydra_config=return_hydra_config)
 
 
 class ConfigError(ValueError):

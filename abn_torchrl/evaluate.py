@@ -22,7 +22,6 @@ from pathlib import Path
 import hydra
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, ListConfig, OmegaConf
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import EGreedyModule
@@ -42,6 +41,7 @@ from abn_torchrl.atomic import write_text_atomic
 from abn_torchrl.config import (
     CONF_DIR,
     ConfigError,
+    compose_app,
     require_choices,
     require_disjoint_seeds,
     require_number,
@@ -84,11 +84,10 @@ def env_overrides(cfg: DictConfig) -> dict:
     return {key: env[key] for key in TASK_KEYS} | extra
 
 
-def compose_config(overrides: Sequence[str] = ()) -> DictConfig:
+def evaluation_config(overrides: Sequence[str] = ()) -> DictConfig:
     """This app's config without checkpoints, composed outside a Hydra run (for benchmarks and scripts
     that drive its columns), with ``overrides`` in Hydra's syntax."""
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name="evaluate", overrides=["checkpoint=[]", *overrides])
+    return compose_app("evaluate", ["checkpoint=[]", *overrides])
 
 
 def agent_name(path: str | Path) -> str:

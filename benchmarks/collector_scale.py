@@ -20,14 +20,13 @@ import time
 from functools import partial
 
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from tensordict.nn import TensorDictSequential
 from torchrl.modules import EGreedyModule
 
 from abn_torchrl.agents import build_network
 from abn_torchrl.collectors import make_collector, sync_weights
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 from abn_torchrl.modules import make_q_actor
 from abn_torchrl.train_dqn import make_training_env
 
@@ -53,8 +52,7 @@ def main() -> None:
     args = parser.parse_args()
     torch.set_num_threads(1)
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="train_dqn", overrides=ENV_OVERRIDES)
+    cfg = compose_app("train_dqn", ENV_OVERRIDES)
     actor = make_q_actor(build_network(cfg))
     policy = TensorDictSequential(actor, EGreedyModule(actor.spec, eps_init=0.5, eps_end=0.5))
     env_fn = partial(make_training_env, OmegaConf.to_container(cfg.env), 1)

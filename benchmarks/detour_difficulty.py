@@ -33,7 +33,7 @@ from tqdm import tqdm
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env
 from abn_torchrl.envs.geodesic import GeodesicDistance
-from abn_torchrl.evaluate import compose_config
+from abn_torchrl.evaluate import evaluation_config
 
 BINS = (0.0, 1.15, 1.5, 2.0, math.inf)  # ratio bins (a grid way can be a little longer than the RRT* path)
 # side-room bins in metres: clutter is placed so that 0.15 m remains (``env.clutter.reach_margin_m``)
@@ -162,7 +162,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2_000_000)
     parser.add_argument("--out", type=Path, default=Path("outputs/detour_difficulty"))
     args = parser.parse_args()
-    cfg = compose_config()
+    cfg = evaluation_config()
     seeds = range(args.seed, args.seed + args.episodes)
     report = {"machine": platform.node(), "seeds": [seeds.start, seeds.stop - 1], "columns": {}}
     lines = [f"Detour ratio: the shortest way from start to goal on the true map over that on the planned-on map "

@@ -21,7 +21,7 @@ from tqdm import tqdm
 from abn_torchrl.envs import OracleFollower, make_env
 from abn_torchrl.envs.counterfactual import clutter_masks
 from abn_torchrl.envs.evaluation import base_env, rollout_episode
-from abn_torchrl.evaluate import compose_config
+from abn_torchrl.evaluate import evaluation_config
 
 BINS_M = (0.0, 0.15, 0.3, 0.6, 1.0)
 
@@ -47,7 +47,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=2_000_000)
     parser.add_argument("overrides", nargs="*", help="env overrides, e.g. env.camera_fov_deg=120")
     args = parser.parse_args()
-    cfg = compose_config(args.overrides)
+    cfg = evaluation_config(args.overrides)
     env_cfg = OmegaConf.to_container(OmegaConf.merge(cfg.env, {"layout": list(cfg.homes.seen)}), resolve=True)
     env = make_env(env_cfg)
     recorder = Recorder(OracleFollower(env, base_env(env).config.turn_deg / 2), env)

@@ -28,7 +28,7 @@ from tqdm import tqdm
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.envs import baseline_policy, make_env
 from abn_torchrl.envs.evaluation import base_env, run_trial
-from abn_torchrl.evaluate import agent_name, column_env, compose_config, env_overrides
+from abn_torchrl.evaluate import agent_name, column_env, env_overrides, evaluation_config
 
 CLOSE_M = (0.05, 0.10)
 
@@ -37,7 +37,7 @@ def evaluate_config(first: int | None, episodes: int) -> tuple[object, range]:
     """The evaluate app's config (no checkpoints) and ``episodes`` held-out seeds from ``first`` (default: the
     app's); torch on one thread, as evaluate runs (``torch_threads``)."""
     torch.set_num_threads(1)
-    cfg = compose_config()
+    cfg = evaluation_config()
     start = first if first is not None else cfg.seed
     return cfg, range(start, start + episodes)
 

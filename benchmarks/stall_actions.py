@@ -29,7 +29,7 @@ from omegaconf import OmegaConf
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import STALL_WINDOW_STEPS, base_env, rollout_episode, stalled, trajectory_poses
-from abn_torchrl.evaluate import compose_config, env_overrides
+from abn_torchrl.evaluate import env_overrides, evaluation_config
 from abn_torchrl.modules import carry_recurrent_state
 
 ACTION_LETTERS = "FLR"
@@ -83,7 +83,7 @@ def main() -> None:
     args = parser.parse_args()
 
     policy, cfg = load_dqn(args.checkpoint)
-    task = env_overrides(compose_config())
+    task = env_overrides(evaluation_config())
     rows = json.loads(Path(args.navigation_json).read_text())
     agents = sorted({row["agent"] for row in rows})
     if (args.agent is None and len(agents) > 1) or args.agent not in (None, *agents):

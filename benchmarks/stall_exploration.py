@@ -13,11 +13,10 @@ import argparse
 import statistics
 
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 from tqdm import tqdm
 
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 from abn_torchrl.train_dqn import make_training_env
 from abn_torchrl.transforms import ended_by_stall
 
@@ -53,8 +52,7 @@ def main() -> None:
     parser.add_argument("--overrides", nargs="*", default=["preset=clutter", "env.obstacle_memory=24",
                                                             "env.stall_meter=32"])  # fmt: skip
     args = parser.parse_args()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="train_dqn", overrides=args.overrides)
+    cfg = compose_app("train_dqn", args.overrides)
     env_cfg = OmegaConf.to_container(cfg.env, resolve=True)
     for limit in args.limits:
         share = outcomes(env_cfg, limit, args.episodes, args.seed)

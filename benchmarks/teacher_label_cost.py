@@ -16,10 +16,9 @@ import time
 
 import numpy as np
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 from abn_torchrl.train_dqn import make_training_env
 
 RECIPE = ["preset=clutter", "env.obstacle_memory=24", "model.subgoal_channels=16", "env.stall_meter=32"]
@@ -44,8 +43,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     torch.set_num_threads(1)
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        env_cfg = OmegaConf.to_container(compose("train_dqn", RECIPE).env, resolve=True)
+    env_cfg = OmegaConf.to_container(compose_app("train_dqn", RECIPE).env, resolve=True)
     envs = {labels: make_training_env(env_cfg, teacher_labels=labels, seed=0) for labels in (False, True)}
     rng = np.random.default_rng(0)
     for env in envs.values():

@@ -21,11 +21,10 @@ from functools import partial
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
 from torchrl.collectors import MultiSyncCollector
 from torchrl.envs.utils import RandomPolicy
 
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 from abn_torchrl.train_dqn import make_training_env, train
 
 
@@ -33,8 +32,7 @@ def config(collector: str, workers: int, frames: int):
     overrides = [f"train.collector={collector}", f"train.num_workers={workers}", f"train.frames={frames}",
                  "train.learning_starts=1000", f"train.eval_every_frames={10 * frames}", "train.eval_episodes=1",
                  f"train.checkpoint_every_frames={10 * frames}"]  # fmt: skip
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name="train_dqn", overrides=overrides)
+    return compose_app("train_dqn", overrides)
 
 
 def bare_rate(frames: int) -> float:

@@ -26,7 +26,7 @@ from torchrl.modules import QValueModule
 
 from abn_torchrl.agents import load_dqn
 from abn_torchrl.envs.core import TURN_LEFT, TURN_RIGHT
-from abn_torchrl.evaluate import column_env, compose_config, env_overrides, evaluate_policy
+from abn_torchrl.evaluate import column_env, env_overrides, evaluate_policy, evaluation_config
 
 OPPOSITE_TURN = {TURN_LEFT: TURN_RIGHT, TURN_RIGHT: TURN_LEFT}
 
@@ -55,7 +55,7 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("outputs/benchmarks/turn_reversal"))
     args = parser.parse_args()
     torch.set_num_threads(1)
-    cfg = compose_config()
+    cfg = evaluation_config()
     seed = cfg.seed if args.seed is None else args.seed
     actor, train_cfg = load_dqn(args.checkpoint)
     if not train_cfg.env.get("previous_action"):

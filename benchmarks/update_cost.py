@@ -18,10 +18,9 @@ import statistics
 import time
 
 import torch
-from hydra import compose, initialize_config_dir
 from tensordict import TensorDictBase
 
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 from abn_torchrl.modules import recurrent_state_transforms
 from abn_torchrl.train_dqn import Learner, make_training_env
 from abn_torchrl.transforms.multistep import TRAJ_KEY
@@ -34,8 +33,7 @@ VARIANTS = {"one frame (v25)": [], "recurrent (v41)": ["model.recurrent_hidden=1
 
 def filled_learner(overrides: list[str], steps: int) -> Learner:
     """A learner of the recipe with ``overrides`` whose replay holds a random-action rollout of ``steps`` frames."""
-    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
-        cfg = compose("train_dqn", [*RECIPE, *overrides])
+    cfg = compose_app("train_dqn", [*RECIPE, *overrides])
     torch.manual_seed(0)
     learner = Learner(cfg)
     env = make_training_env(dict(cfg.env), seed=0, recurrent_state=tuple(recurrent_state_transforms(learner.actor)))

@@ -13,9 +13,8 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # before torch is imported here o
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 
 torch.set_num_threads(int(os.environ["OMP_NUM_THREADS"]))
 
@@ -31,10 +30,32 @@ def compose_config():
     """``compose_config("train_dqn", ["train.frames=300", ...])`` -> the composed DictConfig."""
 
     def _compose(name: str, overrides: list[str]):
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            return compose(config_name=name, overrides=overrides)
+        return compose_app(name, overrides)
 
     return _compose
+
+
+class EnvRead(Exception):
+    """Stops an app once it has built the env config it collects in."""
+
+
+@pytest.fixture
+def stop_at_env(monkeypatch):
+    """``collected, stop = stop_at_env("abn_torchrl.distill.collect_dataset")``: that collection function (called
+    with a DQN and an env config) now records the env config in ``collected`` and raises ``stop``, so a test reads
+    the env an app would collect in without collecting."""
+
+    def _stop(target: str):
+        collected = []
+
+        def collect(dqn, env_cfg, *args, **kwargs):
+            collected.append(env_cfg)
+            raise EnvRead
+
+        monkeypatch.setattr(target, collect)
+        return collected, EnvRead
+
+    return _stop
 
 
 @pytest.fixture
@@ -66,8 +87,7 @@ def tiny_dqn_run(tmp_path_factory):
     """The folder of a real, tiny train_dqn run (64 frames), shared by the tests that need an agent."""
     from abn_torchrl.train_dqn import train
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="train_dqn", overrides=TINY_DQN)
+    cfg = compose_app("train_dqn", TINY_DQN)
     run = tmp_path_factory.mktemp("tiny_dqn")
     train(cfg, run)
     return run
@@ -92,7 +112,6 @@ def tiny_distill_run(tiny_dqn_run, tmp_path_factory):
     """The folder of a real, tiny distill run on :func:`tiny_dqn_run`, and its result."""
     from abn_torchrl.distill import DistillJob, distill
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="distill", overrides=[f"dqn_checkpoint={tiny_dqn_run}", *TINY_DISTILL])
+    cfg = compose_app("distill", [f"dqn_checkpoint={tiny_dqn_run}", *TINY_DISTILL])
     run = tmp_path_factory.mktemp("tiny_distill")
     return run, distill(DistillJob.from_config(cfg), run)

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import pytest
-from hydra import compose, initialize_config_dir
 from hydra.core.hydra_config import HydraConfig
 
 from abn_torchrl.app import run_app
-from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.config import ConfigError, compose_app
 
 
 def fail(_cfg, *_):
@@ -16,9 +15,7 @@ def fail(_cfg, *_):
 
 @pytest.mark.parametrize("where", ["validate", "work"])
 def test_a_config_error_is_one_line_wherever_it_is_found(where, tmp_path):
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="real_demo", overrides=[f"hydra.runtime.output_dir={tmp_path}"],
-                      return_hydra_config=True)  # fmt: skip
+    cfg = compose_app("real_demo", [f"hydra.runtime.output_dir={tmp_path}"], return_hydra_config=True)
     HydraConfig.instance().set_config(cfg)
     validate, work = (fail, lambda *_: None) if where == "validate" else (lambda _: None, fail)
     with pytest.raises(SystemExit, match=r"^config error: real_proxy\.env\.appearance must be a held-out"):
@@ -33,9 +30,7 @@ def test_a_config_error_is_one_line_wherever_it_is_found(where, tmp_path):
     ],
 )
 def test_overlapping_stage_seeds_are_refused_before_any_work(override, message, tmp_path):
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="real_demo", overrides=[f"hydra.runtime.output_dir={tmp_path}", override],
-                      return_hydra_config=True)  # fmt: skip
+    cfg = compose_app("real_demo", [f"hydra.runtime.output_dir={tmp_path}", override], return_hydra_config=True)
     HydraConfig.instance().set_config(cfg)
     started = []
     with pytest.raises(SystemExit, match=f"^config error: {message}"):
@@ -44,7 +39,6 @@ def test_overlapping_stage_seeds_are_refused_before_any_work(override, message, 
 
 
 def test_every_app_takes_its_seeds_from_the_one_seeds_group():
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        shifted = {app: compose(config_name=app, overrides=["seeds.navigation=2500000", *extra])
-                   for app, extra in [("evaluate", ["checkpoint=x"]), ("real_demo", []), ("pipeline", [])]}  # fmt: skip
+    shifted = {app: compose_app(app, ["seeds.navigation=2500000", *extra])
+               for app, extra in [("evaluate", ["checkpoint=x"]), ("real_demo", []), ("pipeline", [])]}  # fmt: skip
     assert shifted["evaluate"].seed == shifted["real_demo"].seed == shifted["pipeline"].evaluate.seed == 2500000

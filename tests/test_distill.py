@@ -20,10 +20,6 @@ from abn_torchrl.distillation import collect_dataset, split_by_episode, validati
 from abn_torchrl.modules import NavQNetwork
 
 
-class EnvRead(Exception):
-    """Stops an app once it has built the env config it collects in."""
-
-
 def test_distillation_writes_branch_metrics_and_figures(tiny_dqn_run, tiny_distill_run):
     tmp_path, result = tiny_distill_run
     saved = json.loads((tmp_path / "distill.json").read_text())
@@ -65,16 +61,10 @@ def test_the_same_seed_visits_the_same_states(tiny_dqn_run):
 
 
 def test_a_dqn_trained_with_a_collision_margin_is_distilled_at_its_true_radius(
-    margin_dqn, compose_config, tmp_path, monkeypatch
+    margin_dqn, compose_config, tmp_path, stop_at_env
 ):
-    collected = []
-
-    def collect(dqn, env_cfg, *args):
-        collected.append(env_cfg)
-        raise EnvRead  # the env is all this test reads
-
-    monkeypatch.setattr("abn_torchrl.distill.collect_dataset", collect)
-    with pytest.raises(EnvRead):
+    collected, stop = stop_at_env("abn_torchrl.distill.collect_dataset")
+    with pytest.raises(stop):
         distill(DistillJob.from_config(compose_config("distill", [f"dqn_checkpoint={margin_dqn}"])), tmp_path / "run")
     assert collected[0]["collision_margin"] == 0.0 and collected[0]["input"] == "semantic"
 

@@ -9,19 +9,18 @@ import sys
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
-from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.config import ConfigError, compose_app
 from abn_torchrl.evaluate import (
     agent_name,
-    compose_config,
     env_overrides,
     evaluate_baseline,
     evaluate_checkpoint,
     evaluate_policy,
+    evaluation_config,
     validate,
     write_navigation,
 )
@@ -39,8 +38,7 @@ HOMES = {"seen": ["living_room"], "unseen": ["studio_flat"]}
 @pytest.fixture(scope="module")
 def tiny_segnet(tmp_path_factory):
     """A real, tiny SegNet checkpoint for the tiny agent's 16 px images."""
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="train_segnet", overrides=TINY_SEGNET)
+    cfg = compose_app("train_segnet", TINY_SEGNET)
     run_dir = tmp_path_factory.mktemp("tiny_segnet")
     train_segnet_run(SegNetJob.from_config(cfg), run_dir)
     return run_dir / "checkpoints" / "segnet.pt"
@@ -115,8 +113,7 @@ def test_the_replanner_row_reaches_the_goals_the_follower_hits_and_is_labelled_a
 
 def configured(*overrides: str):
     """The evaluate config the command line ``overrides`` would give."""
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name="evaluate", overrides=list(overrides))
+    return compose_app("evaluate", overrides)
 
 
 @pytest.mark.parametrize(
@@ -171,7 +168,7 @@ def test_env_overrides_set_over_the_checkpoints_env_and_the_task_comes_from_env(
 
 
 def test_the_composed_config_has_no_checkpoint_and_takes_overrides_as_the_command_line_does():
-    cfg = compose_config(["env.clutter.max_count=1", "+env_overrides.max_steps=7"])
+    cfg = evaluation_config(["env.clutter.max_count=1", "+env_overrides.max_steps=7"])
     assert list(cfg.checkpoint) == [] and cfg.seed == configured("checkpoint=[]").seed
     assert env_overrides(cfg)["clutter"]["max_count"] == 1 and env_overrides(cfg)["max_steps"] == 7
 

@@ -5,11 +5,10 @@ from __future__ import annotations
 import imageio.v2 as imageio
 import numpy as np
 import pytest
-from hydra import compose, initialize_config_dir
 
 from abn_torchrl.app import check_config
 from abn_torchrl.checkpoint import save_checkpoint
-from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.config import ConfigError, compose_app
 from abn_torchrl.explain.figures import save_rollout_gif
 from abn_torchrl.modules import SegNet
 from abn_torchrl.real_demo import validate
@@ -34,8 +33,7 @@ def test_the_gif_has_one_frame_per_step(tmp_path):
 
 
 def compose_demo(*overrides: str):
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name="real_demo", overrides=list(overrides))
+    return compose_app("real_demo", overrides)
 
 
 def test_the_committed_agents_pass_the_checks():

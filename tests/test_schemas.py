@@ -10,12 +10,11 @@ import sys
 import typing
 
 import pytest
-from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from abn_torchrl.app import check_config
-from abn_torchrl.config import CONF_DIR, ConfigError
+from abn_torchrl.config import ConfigError, compose_app
 from abn_torchrl.envs.clutter import ClutterConfig
 from abn_torchrl.envs.core import HomeNavConfig, Rewards
 from abn_torchrl.envs.factory import TRANSFORM_KEYS
@@ -34,8 +33,7 @@ APPS = {  # app module -> (config name, overrides it needs to compose)
 
 def composed(app: str, overrides: list[str]):
     name, needed = APPS[app]
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name=name, overrides=[*needed, *overrides])
+    return compose_app(name, [*needed, *overrides])
 
 
 @pytest.mark.parametrize("app", APPS)

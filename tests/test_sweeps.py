@@ -10,9 +10,8 @@ import sys
 import optuna
 import pytest
 import yaml
-from hydra import compose, initialize_config_dir
 
-from abn_torchrl.config import CONF_DIR
+from abn_torchrl.config import compose_app
 from abn_torchrl.sweep_summary import main as summarize_sweep
 from abn_torchrl.train_dqn import main as train_dqn_main
 
@@ -25,8 +24,7 @@ SEARCHED = {"train.lr", "train.target_update_interval", "train.eps_frames", "tra
 
 
 def hydra_config(overrides: list[str]):
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose(config_name="train_dqn", overrides=overrides, return_hydra_config=True).hydra
+    return compose_app("train_dqn", overrides, return_hydra_config=True).hydra
 
 
 def test_the_slurm_launcher_config_has_the_keys_users_override():
@@ -39,9 +37,7 @@ def test_the_slurm_launcher_config_has_the_keys_users_override():
 def test_the_slurm_launcher_gets_the_cpus_from_train_num_workers():
     from hydra.utils import instantiate
 
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose(config_name="train_dqn", overrides=["hydra/launcher=slurm", "train.num_workers=4"],
-                      return_hydra_config=True)  # fmt: skip
+    cfg = compose_app("train_dqn", ["hydra/launcher=slurm", "train.num_workers=4"], return_hydra_config=True)
     assert instantiate(cfg.hydra.launcher).params["cpus_per_task"] == 5  # as Hydra builds it for a sweep
 
 

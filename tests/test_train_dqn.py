@@ -614,8 +614,9 @@ def test_the_final_selection_needs_episodes_below_the_navigation_seeds(compose_c
     check_config(compose_config("train_dqn", ["eval_seed=1600000"]), validate)  # no selection: its 10 episodes fit
 
 
-def test_the_clutter_preset_is_the_recipe_of_the_committed_clutter_agent(compose_config):
-    stored = stored_config(load_checkpoint("checkpoints/dqn_semantic_seed2.pt", "dqn"))  # v16 in docs/dqn.md
+def test_the_clutter_preset_is_the_recipe_of_the_v16_clutter_agent(compose_config):
+    v16 = "outputs/reference/probes_clutter/v16_crash15/best.pt"  # docs/dqn.md
+    stored = stored_config(load_checkpoint(v16, "dqn"))
     cfg = compose_config("train_dqn", ["preset=clutter"])
     check_config(cfg, validate)
     composed, recipe = OmegaConf.to_container(cfg, resolve=True), OmegaConf.to_container(stored)

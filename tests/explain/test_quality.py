@@ -16,11 +16,6 @@ from abn_torchrl.explain.quality import CURVES, SCORES, ExplainJob, curve_substr
 from abn_torchrl.explain.saliency import METHODS
 from abn_torchrl.transforms.segmentation import class_image
 
-
-class EnvRead(Exception):
-    """Stops the app once it has built the env config it collects in."""
-
-
 SMALL = ["explain.states=40", "explain.collected_frames=200", "explain.max_states_per_episode=10",
          "explain.step=32", "explain.bootstrap=50", "explain.examples=3",
          "explain.smoothgrad_samples=2", "explain.ig_steps=4", "explain.perturbation_stride=8",
@@ -46,18 +41,12 @@ def runs(tiny_dqn_run, tiny_distill_run) -> list[str]:
 
 
 def test_the_episodes_of_a_dqn_trained_with_a_collision_margin_run_at_its_true_radius(
-    compose_config, margin_dqn, tiny_distill_run, tmp_path, monkeypatch
+    compose_config, margin_dqn, tiny_distill_run, tmp_path, stop_at_env
 ):
     branch = tiny_distill_run[0] / "checkpoints" / "attention_branch.pt"
-    collected = []
-
-    def spread(dqn, env_cfg, *args):
-        collected.append(env_cfg)
-        raise EnvRead  # the env is all this test reads
-
-    monkeypatch.setattr("abn_torchrl.explain.quality.spread_states", spread)
+    collected, stop = stop_at_env("abn_torchrl.explain.quality.spread_states")
     cfg = compose_config("explain", ["~runs", f"+runs.a.dqn={margin_dqn}", f"+runs.a.branch={branch}", *SMALL])
-    with pytest.raises(EnvRead):
+    with pytest.raises(stop):
         explain(ExplainJob.from_config(cfg), tmp_path)
     assert collected[0]["collision_margin"] == 0.0
 
