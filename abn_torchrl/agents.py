@@ -49,7 +49,8 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0,
             "frame_stack": 1, "collision_margin": 0.0, "replay_failed": 0.0,
-            "rewards": {"progress": "euclidean", "proximity": 0.0, "proximity_m": 0.15}},
+            "rewards": {"progress": "euclidean", "proximity": 0.0, "proximity_m": 0.15},
+            "clutter": {"walkers": 0, "walker_span_m": 1.6, "walker_speed_m": 0.1}},
     "model": {"dueling": False, "recurrent_hidden": 0, "recurrent_skip": False},
     "train": {"prioritized_replay": False, "priority_alpha": 0.3, "priority_beta": 0.5, "stall_limit": 0,
               "stall_penalty": -15.0, "save_replay": True, "td_weight": 1.0,

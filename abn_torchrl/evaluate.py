@@ -159,9 +159,10 @@ def evaluate_policy(
                 outcome = "success" if trial["success"] else ("collision" if trial["collision"] else "timeout")
                 save_topdown(
                     run_dir / "trajectories" / f"{agent}_{column}_{layout}_seed{episode_seed}_{outcome}.png",
-                    episode.world.layout, robot_height=nav.config.robot_height, start=episode.start,
+                    nav.core.layout_now, robot_height=nav.config.robot_height, start=episode.start,
                     goal=episode.goal, path=episode.path, subgoals=episode.subgoals,
                     trajectory=np.asarray(trial["trajectory"])[:, :2], robot_radius=nav.config.robot_radius,
+                    walks=[(walker.a, walker.b) for walker in episode.walkers],
                 )  # fmt: skip
     env.close()
     layouts = sorted({t["layout"] for t in results})

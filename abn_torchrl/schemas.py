@@ -512,6 +512,9 @@ class ClutterSchema:
     keep_clear_m: float = MISSING
     reach_margin_m: float = MISSING
     max_tries: int = MISSING
+    walkers: int = MISSING
+    walker_span_m: float = MISSING
+    walker_speed_m: float = MISSING
 
 
 @dataclass

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -30,6 +31,10 @@ class ClutterConfig:
         keep_clear_m: no item within this of the start or the goal.
         reach_margin_m: the goal must stay reachable through gaps of ``2 * (robot_radius + this)``.
         max_tries: draws of the whole set before the episode's start and goal are redrawn.
+        walkers: this many persons besides those items walk across the planned path while the episode runs,
+            back and forth over a way centred on the path of half to all of ``walker_span_m``, ``walker_speed_m``
+            per env step, waiting while their next position would touch the robot (:class:`Walker`); 0 (the
+            default): all stand still.
     """
 
     min_count: int = 0
@@ -41,14 +46,17 @@ class ClutterConfig:
     keep_clear_m: float = 1.0
     reach_margin_m: float = 0.15
     max_tries: int = 30
+    walkers: int = 0
+    walker_span_m: float = 1.6
+    walker_speed_m: float = 0.1
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kinds", (self.kinds,) if isinstance(self.kinds, str) else tuple(self.kinds))
-        for name in ("min_count", "max_count", "blocking", "max_tries"):
+        for name in ("min_count", "max_count", "blocking", "max_tries", "walkers"):
             value = getattr(self, name)
             if not isinstance(value, int) or isinstance(value, bool) or value < 0:
                 raise ValueError(f"clutter.{name} must be a non-negative integer, got {value!r}")
-        if self.enabled and self.min_count > self.max_count:
+        if self.max_count > 0 and self.min_count > self.max_count:
             raise ValueError(f"clutter.min_count ({self.min_count}) must not exceed max_count ({self.max_count})")
         if self.max_tries < 1:
             raise ValueError(f"clutter.max_tries must be at least 1, got {self.max_tries}")
@@ -59,10 +67,42 @@ class ClutterConfig:
             value = getattr(self, name)
             if not isinstance(value, int | float) or isinstance(value, bool) or value < 0:
                 raise ValueError(f"clutter.{name} must be a non-negative number, got {value!r}")
+        for name in ("walker_span_m", "walker_speed_m"):
+            value = getattr(self, name)
+            if not isinstance(value, int | float) or isinstance(value, bool) or value <= 0:
+                raise ValueError(f"clutter.{name} must be a positive number, got {value!r}")
 
     @property
     def enabled(self) -> bool:
-        return self.max_count > 0
+        return self.max_count > 0 or self.walkers > 0
+
+
+@dataclass(frozen=True)
+class Walker:
+    """A person who walks back and forth between ``a`` and ``b`` (x, y) at ``speed_m`` per env step, starting
+    ``phase_m`` along the way there and back; ``person`` gives its kind, size and colours."""
+
+    person: Furniture
+    a: tuple[float, float]
+    b: tuple[float, float]
+    phase_m: float
+    speed_m: float
+
+    def at(self, walked_m: float) -> Furniture:
+        """The person after walking ``walked_m`` metres from where the episode starts it, facing its way."""
+        span = math.dist(self.a, self.b)
+        s = (self.phase_m + walked_m) % (2 * span)
+        there = s < span
+        t = s / span if there else 2 - s / span
+        (ax, ay), (bx, by) = self.a, self.b
+        heading = math.atan2(by - ay, bx - ax) + (0.0 if there else math.pi)
+        position = (ax + t * (bx - ax), ay + t * (by - ay))
+        return dataclasses.replace(self.person, position=position, yaw=heading - math.pi / 2)  # a person faces +y
+
+    def route(self, step_m: float = 0.1) -> list[Furniture]:
+        """The person every ``step_m`` of one way there and back (both headings), to check where it walks."""
+        span = math.dist(self.a, self.b)
+        return [self.at(walked) for walked in np.arange(0.0, 2 * span, step_m)]
 
 
 def _along(path: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray]:
@@ -96,16 +136,25 @@ class ClutterPlacer:
         self.robot_height = robot_height
 
     def place(
-        self, layout: Layout, clearance: ClearanceMap, path: np.ndarray, start, goal, rng: np.random.Generator
+        self,
+        layout: Layout,
+        clearance: ClearanceMap,
+        path: np.ndarray,
+        start,
+        goal,
+        rng: np.random.Generator,
+        walkers: tuple[Walker, ...] = (),
     ) -> tuple[Furniture, ...] | None:
         """Clutter for one episode in ``layout`` (the true home without clutter, whose clearance
-        grid is ``clearance``) along ``path``, or None if no valid set was found in ``max_tries``."""
+        grid is ``clearance``) along ``path``, clear of the ways of ``walkers``, or None if no valid set
+        was found in ``max_tries``."""  # fmt: skip
         cfg = self.config
-        count = int(rng.integers(cfg.min_count, cfg.max_count + 1))
+        count = int(rng.integers(cfg.min_count, cfg.max_count + 1)) if cfg.max_count else 0  # walkers alone
         if count == 0:
             return ()
         obstacles = [box.rect for box in layout.wall_boxes() if box.z0 < self.robot_height]
         obstacles += [item.rect for item in layout.furniture]
+        obstacles += [pose.rect for walker in walkers for pose in walker.route()]
         dense_path = densify(path)
         for _ in range(cfg.max_tries):
             items: list[Furniture] = []
@@ -117,6 +166,36 @@ class ClutterPlacer:
             if len(items) == count and self._goal_reachable(clearance, items, start, goal):
                 return tuple(items)
         return None
+
+    def place_walkers(self, layout: Layout, path: np.ndarray, start, goal, rng) -> tuple[Walker, ...] | None:
+        """``walkers`` persons crossing ``path`` (at a uniform arc length, across it, over a way of half to all of
+        ``walker_span_m``, the shorter ones for the narrower places), each of whose poses along
+        its way keeps clear of the start and goal and overlaps no wall, furniture or other walker's way; None if
+        one finds no room in 50 draws. Drawn before the standing items (which keep off their ways); without
+        walkers nothing is drawn, so the episode stream is that of the same seed before walkers existed."""
+        cfg, placed = self.config, []
+        obstacles = [box.rect for box in layout.wall_boxes() if box.z0 < self.robot_height]
+        obstacles += [item.rect for item in layout.furniture]
+        length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+        spec, walkers = CLUTTER_KINDS["person"], []
+        for _ in range(cfg.walkers):
+            for _ in range(50):
+                size = tuple(float(v) for v in rng.uniform(spec.size_min, spec.size_max))
+                point, normal = _along(path, float(rng.uniform(0.0, length)))
+                half = float(rng.uniform(cfg.walker_span_m / 4, cfg.walker_span_m / 2))  # a narrow place, a shorter way
+                ends = [point - half * normal, point + half * normal]
+                a, b = ends if rng.random() < 0.5 else ends[::-1]
+                person = Furniture("person", (0.0, 0.0), 0.0, size, variant=int(rng.integers(2**16)))
+                walker = Walker(person, tuple(map(float, a)), tuple(map(float, b)),
+                                float(rng.uniform(0.0, 4 * half)), cfg.walker_speed_m)  # fmt: skip
+                route = walker.route()
+                if all(self._fits(pose, layout, start, goal, obstacles, placed) for pose in route):
+                    walkers.append(walker)
+                    placed += route
+                    break
+            else:
+                return None
+        return tuple(walkers)
 
     def _draw_item(self, layout, path, dense_path, start, goal, obstacles, placed, blocking, rng) -> Furniture | None:
         cfg = self.config

@@ -17,8 +17,9 @@ from abn_torchrl.envs.obstacle_memory import ObstacleMemory
 from abn_torchrl.envs.progress import PathProgress
 from abn_torchrl.planning import PlannerConfig
 from abn_torchrl.scene.appearance import get_appearance
+from abn_torchrl.scene.geometry import Footprints
 from abn_torchrl.scene.homes import load_homes
-from abn_torchrl.scene.layout import Layout
+from abn_torchrl.scene.layout import Furniture, Layout, items_footprints
 from abn_torchrl.scene.renderer import SENSORS, CameraConfig, HomeRenderer
 
 FORWARD, TURN_LEFT, TURN_RIGHT = 0, 1, 2
@@ -27,6 +28,7 @@ PROGRESS_MEASURES = ("euclidean", "geodesic")
 HOME_DRAWS = 10  # homes drawn per reset before the sampler's error stands (a rare RRT* miss in a pool home)
 FAILED_KEPT = 256  # failed episodes an env keeps for ``replay_failed`` (the oldest are dropped beyond)
 REPLAY_STREAM = 0x5EED  # with the episode seed, seeds the coin of ``replay_failed`` apart from the episode stream
+WALKER_GAP_M = 0.05  # a walker waits while its next position would come nearer the robot's disc than this
 
 
 @dataclass(frozen=True)
@@ -259,6 +261,9 @@ class HomeNavCore:
         )  # fmt: skip
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]
+        self._walkers: list[Furniture] = []  # the walkers where they are now (``episode.walkers``)
+        self._walked = np.zeros(0)
+        self._walker_footprints: Footprints | None = None
         self._pose = np.zeros(3)
         self.progress: PathProgress | None = None
         self._geodesic: GeodesicDistance | None = None
@@ -294,8 +299,35 @@ class HomeNavCore:
         self._episode_state: dict | None = None
 
     def is_free(self, x: float, y: float) -> bool:
-        """Whether the robot footprint centred at (x, y) touches no furniture, clutter or wall."""
-        return bool(self._world.clearance(np.array([x, y]))[0] >= self.config.robot_radius)
+        """Whether the robot footprint centred at (x, y) touches no furniture, clutter (walkers where they are
+        now) or wall."""
+        return bool(self.clearance(np.array([x, y]))[0] >= self.config.robot_radius)
+
+    def clearance(self, points: np.ndarray) -> np.ndarray:
+        """Distance from each point to the nearest obstacle of the true map now: walls, furniture, clutter, and
+        the walkers where they are."""
+        return self._with_walkers(self._world.clearance(points), points)
+
+    def _clutter_clearance(self, points: np.ndarray) -> np.ndarray:
+        return self._with_walkers(self._world.clutter_clearance(points), points)
+
+    def _with_walkers(self, clearance: np.ndarray, points: np.ndarray) -> np.ndarray:
+        walkers = self._walker_footprints
+        return clearance if walkers is None else np.minimum(clearance, walkers.clearance(points))
+
+    def _move_walkers(self) -> None:
+        """Each walker takes its next step unless it would then come within ``WALKER_GAP_M`` of the robot's disc
+        (it waits); the renderer shows them where they are."""
+        cfg, fixed = self.config, len(self._world.layout.clutter)
+        for i, walker in enumerate(self.episode.walkers):
+            person = walker.at(self._walked[i] + walker.speed_m)
+            gap = items_footprints((person,), cfg.robot_height).clearance(self._pose[None, :2])[0] - cfg.robot_radius
+            if gap < WALKER_GAP_M:
+                continue
+            self._walked[i] += walker.speed_m
+            self._walkers[i] = person
+            self.renderer.move_clutter(fixed + i, person)
+        self._walker_footprints = items_footprints(tuple(self._walkers), cfg.robot_height)
 
     def _new_worlds(self, rng: np.random.Generator) -> tuple[World, World]:
         """The next episode's world and the world its start, goal and path are planned on."""
@@ -336,16 +368,19 @@ class HomeNavCore:
             except EpisodeError:
                 if len(self.layouts) == 1 or draw == HOME_DRAWS - 1:
                     raise
-        self._world = self.episode.world
-        self.renderer.load(self._world.layout)
-        self._pose = np.array(self.episode.start, dtype=np.float64)
         cfg = self.config
+        self.renderer.load(self.episode.world.layout)
+        self._world = self.episode.fixed_world  # the walkers' footprints move apart from it
+        self._walkers = [walker.at(0.0) for walker in self.episode.walkers]
+        self._walked = np.zeros(len(self._walkers))
+        self._walker_footprints = items_footprints(tuple(self._walkers), cfg.robot_height) if self._walkers else None
+        self._pose = np.array(self.episode.start, dtype=np.float64)
         self.progress = PathProgress(
             self.episode.path, self.episode.subgoals, cfg.subgoal_radius, cfg.subgoal_track_radius,
             window_m=2 * cfg.subgoal_spacing, reach=self.episode.subgoal_reach,
         )  # fmt: skip
         self._geodesic, self._geodesic_fields = None, {}
-        if cfg.rewards.progress == "geodesic":  # the home's clearance grid (computed once per home) plus the clutter
+        if cfg.rewards.progress == "geodesic":  # the home's clearance grid (once per home) plus the standing clutter
             home = world.clearance_map
             clutter = self._world.layout.clutter
             values = self.sampler.clutter.true_clearance(home, clutter) if clutter else home.values
@@ -374,9 +409,9 @@ class HomeNavCore:
             n_checks = max(2, math.ceil(cfg.forward_step / 0.05) + 1)
             swept = np.linspace(self._pose[:2], target, n_checks)
             hit_within = cfg.robot_radius + cfg.collision_margin
-            if (self._world.clearance(swept) < hit_within).any():
+            if (self.clearance(swept) < hit_within).any():
                 collision = True
-                self.collided_with_clutter = bool((self._world.clutter_clearance(swept) < hit_within).any())
+                self.collided_with_clutter = bool((self._clutter_clearance(swept) < hit_within).any())
                 reward += cfg.rewards.crash
             else:
                 self._pose[:2] = target
@@ -388,7 +423,7 @@ class HomeNavCore:
         success = False
         if not collision:
             if cfg.rewards.proximity:
-                gap = float(self._world.clearance(self._pose[None, :2])[0]) - cfg.robot_radius
+                gap = float(self.clearance(self._pose[None, :2])[0]) - cfg.robot_radius
                 reward += cfg.rewards.proximity * max(0.0, 1.0 - gap / cfg.rewards.proximity_m)
             success = math.dist(self._pose[:2], self.episode.goal) < cfg.goal_radius
             reward += cfg.rewards.goal * self.progress.update(self._pose[:2])
@@ -396,6 +431,8 @@ class HomeNavCore:
                 self.progress.index = len(self.episode.subgoals) - 1
                 reward += cfg.rewards.goal
                 self.succeeded = True
+        if self._walkers:
+            self._move_walkers()
         self._steps += 1
         terminated = collision or success
         truncated = not terminated and self._steps >= cfg.max_steps
@@ -425,6 +462,17 @@ class HomeNavCore:
         sx, sy = self.progress.subgoal
         x, y, yaw = self._pose
         return _wrap_angle(math.atan2(sy - y, sx - x) - yaw), math.hypot(sx - x, sy - y)
+
+    @property
+    def walkers(self) -> tuple[Furniture, ...]:
+        """The walkers (``episode.walkers``) where they are now."""
+        return tuple(self._walkers)
+
+    @property
+    def layout_now(self) -> Layout:
+        """The episode's home as it stands now: ``episode.world``'s layout with the walkers where they are."""
+        layout = self._world.layout
+        return dataclasses.replace(layout, clutter=layout.clutter + self.walkers) if self._walkers else layout
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -9,7 +9,7 @@ from functools import cached_property
 
 import numpy as np
 
-from abn_torchrl.envs.clutter import ClutterPlacer
+from abn_torchrl.envs.clutter import ClutterPlacer, Walker
 from abn_torchrl.planning import PathNotFound, PlannerConfig, plan_path, split_path
 from abn_torchrl.scene.geometry import ClearanceMap, Footprints
 from abn_torchrl.scene.layout import Furniture, Layout, items_footprints
@@ -54,7 +54,9 @@ class Episode:
     nearest point is where the robot fits (0 unless clutter covers it). ``home`` is ``world`` without
     the clutter (the sampler's world, whose clearance grid is cached per home; the sampler always sets it).
     ``map`` is the world the path was planned on, what the robot believes: ``home`` unless the episode's
-    furniture was shifted away from a nominal layout that the robot plans on (the real proxy)."""
+    furniture was shifted away from a nominal layout that the robot plans on (the real proxy). ``walkers``: the
+    persons who walk during the episode (``clutter.walkers``), the last items of ``world``'s clutter, there where
+    the episode starts them."""
 
     world: World
     start: tuple[float, float, float]
@@ -64,6 +66,15 @@ class Episode:
     subgoal_reach: np.ndarray | None = None
     home: World | None = None
     map: World | None = None
+    walkers: tuple[Walker, ...] = ()
+
+    @cached_property
+    def fixed_world(self) -> World:
+        """``world`` without the walkers: what stands still for the whole episode."""
+        if not self.walkers:
+            return self.world
+        layout = self.world.layout
+        return World(dataclasses.replace(layout, clutter=layout.clutter[: -len(self.walkers)]), self.world.robot_height)
 
 
 @dataclass(frozen=True)
@@ -114,16 +125,20 @@ class EpisodeSampler:
                 failures.append(str(err))
                 continue
             subgoals = split_path(path, self.planner.subgoal_spacing_m)
-            cluttered, reach = world, np.zeros(len(subgoals))
+            cluttered, reach, walkers = world, np.zeros(len(subgoals)), ()
             if self.clutter is not None:
-                items = self.clutter.place(world.layout, world.clearance_map, path, start, goal, rng)
+                walkers = self.clutter.place_walkers(world.layout, path, start, goal, rng)
+                if walkers is None:
+                    failures.append("no room for the walkers across this path")
+                    continue
+                items = self.clutter.place(world.layout, world.clearance_map, path, start, goal, rng, walkers)
                 if items is None:
                     failures.append("no valid clutter for this path")
                     continue
                 reach = self.clutter.subgoal_reach(world.clearance_map, items, subgoals)
-                cluttered = world.with_clutter(items)
+                cluttered = world.with_clutter(items + tuple(walker.at(0.0) for walker in walkers))
             start, goal = tuple(map(float, start)), tuple(map(float, goal))
-            return Episode(cluttered, start, goal, path, subgoals, reach, home=world, map=plan_world)
+            return Episode(cluttered, start, goal, path, subgoals, reach, home=world, map=plan_world, walkers=walkers)
         raise EpisodeError(
             f"layout {layout.name!r}: no plannable start/goal pair in {self.max_tries} tries "
             f"(robot radius {self.robot_radius} m + margin {self.planning_margin} m); last errors: {failures[-3:]}"

@@ -186,6 +186,16 @@ class HomeRenderer:
         channel 1 holds them), for finding each item's pixels."""
         return tuple(entity.per_scene_id for entity in self._clutter_entities)
 
+    def move_clutter(self, index: int, item: Furniture) -> None:
+        """Put clutter item ``index`` where ``item`` stands (the same kind, size and colours: a walker's next
+        pose); the next picture shows it there."""
+        if item.kind != self._clutter[index].kind or item.size != self._clutter[index].size:
+            raise ValueError(f"move_clutter moves item {index} ({self._clutter[index].kind}); got a {item.kind} "
+                             "of another size")  # fmt: skip
+        self._clutter_entities[index].set_pose(sapien.Pose([*item.position, 0.0], _yaw_quat(item.yaw)))
+        self._clutter = (*self._clutter[:index], item, *self._clutter[index + 1 :])
+        self._picture_pose = None
+
     @contextlib.contextmanager
     def clutter_hidden(self, indices: Iterable[int] | None = None):
         """Render as if the clutter items ``indices`` (all by default) were not there: they are moved

@@ -33,9 +33,11 @@ def draw_layout(
     subgoals: np.ndarray | None = None,
     trajectory: np.ndarray | None = None,
     robot_radius: float = 0.22,
+    walks: list[tuple[tuple[float, float], tuple[float, float]]] | None = None,
 ) -> None:
     """Draw the collision footprints of ``layout`` (what the robot can bump into: walls, mapped
-    furniture, and hatched in purple the unmapped clutter) and the overlays."""
+    furniture, and hatched in purple the unmapped clutter, walkers included) and the overlays; ``walks``
+    are the walkers' ways (a, b), drawn as dashed purple lines."""
     from matplotlib.patches import Circle, Polygon
 
     t = layout.wall_thickness
@@ -51,6 +53,9 @@ def draw_layout(
             ax.add_patch(Circle((cx, cy), r, fc=color, ec=color, alpha=0.8, hatch=hatch, lw=0.5))
     for item in layout.furniture + layout.clutter:
         ax.text(*item.position, item.kind.replace("_", " "), fontsize=5, ha="center", va="center", color="#222")
+    for i, (a, b) in enumerate(walks or ()):
+        ax.plot([a[0], b[0]], [a[1], b[1]], "--", color=CLUTTER_COLOR, lw=1.2, label=None if i else "walker's way",
+                zorder=3)  # fmt: skip
     if path is not None:
         ax.plot(path[:, 0], path[:, 1], "-", color="#2a6fdb", lw=1.2, label="RRT* path", zorder=3)
     if subgoals is not None:
@@ -73,7 +78,7 @@ def draw_layout(
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(layout.name)
-    if any(v is not None for v in (path, subgoals, trajectory, start, goal)):
+    if any(v is not None for v in (path, subgoals, trajectory, start, goal)) or walks:
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
 
 

@@ -56,6 +56,10 @@ clutter:                     # unmapped obstacles added after planning: on no ma
   reach_margin_m: 0.15       # the goal stays reachable through gaps of 2 * (robot_radius + this): 0.74 m, wide
                              # enough for 0.25 m steps and 22.5 deg turns (0.04 left gaps no agent passed)
   max_tries: 30              # clutter draws per planned episode before start and goal are redrawn
+  walkers: 0                 # this many more persons walk across the planned path during the episode (0: all stand still)
+  walker_span_m: 1.6         # a walker paces back and forth across the path over half to all of this, centred on it
+  walker_speed_m: 0.1        # metres per env step (the robot's forward step is 0.25); it waits while its next
+                             # position would touch the robot
 replay_failed: 0.0           # > 0 (training only; evaluation uses 0): the probability that a reset replays the oldest
                              # episode this env failed and has not replayed since (Prioritized Level Replay, failure
                              # as the score); 0: off, the episode stream alone

@@ -1,0 +1,112 @@
+"""Walking persons (``clutter.walkers``): where they walk, that they move and are seen moving, that driving into
+one is a clutter collision, and that they wait for the robot instead of walking into it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from abn_torchrl.envs.clutter import ClutterConfig, densify
+from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT, HomeNavConfig, HomeNavCore
+from abn_torchrl.scene.geometry import rects_overlap
+from abn_torchrl.scene.layout import items_footprints
+
+HOMES = ("living_room", "living_dining", "bedroom_corridor")
+SMALL = {"image_size": 16, "planner_min_iterations": 200}
+SEEDS = range(6)
+
+
+def core(**clutter) -> HomeNavCore:
+    return HomeNavCore(HomeNavConfig(layout=HOMES, sensors=("semantic",), clutter=clutter, **SMALL), seed=0)
+
+
+@pytest.fixture(scope="module")
+def walking():
+    return core(min_count=1, max_count=2, walkers=1)
+
+
+def episodes(nav: HomeNavCore, seeds=SEEDS):
+    for seed in seeds:
+        nav.seed(seed)
+        nav.reset()
+        yield seed, nav.episode
+
+
+def test_a_walker_crosses_the_planned_path_clear_of_what_stands_and_of_start_and_goal(walking):
+    twin = core(min_count=1, max_count=2, walkers=1)
+    for (seed, episode), (_, again) in zip(episodes(walking), episodes(twin), strict=True):
+        (walker,) = episode.walkers
+        assert walker == again.walkers[0], seed  # the same seed, the same walker
+        middle = np.add(walker.a, walker.b) / 2
+        assert np.linalg.norm(densify(episode.path) - middle, axis=1).min() < 0.02, seed  # its way centres on the path
+        assert 0.8 - 1e-9 <= math.dist(walker.a, walker.b) <= 1.6 + 1e-9
+        layout = episode.world.layout
+        assert layout.clutter[-1] == walker.at(0.0) and episode.fixed_world.layout.clutter == layout.clutter[:-1]
+        standing = [item.rect for item in layout.furniture + episode.fixed_world.layout.clutter]
+        standing += [box.rect for box in layout.wall_boxes() if box.z0 == 0]
+        ends = np.array([episode.start[:2], episode.goal])
+        for pose in walker.route():
+            assert not any(rects_overlap(pose.rect, other) for other in standing), seed
+            assert (items_footprints((pose,), 1.0).clearance(ends) >= 1.0).all(), seed
+
+
+def test_without_walkers_the_episodes_are_those_of_before():
+    before, now = core(min_count=1, max_count=2), core(min_count=1, max_count=2, walkers=0)
+    for (_, episode), (_, same) in zip(episodes(before), episodes(now), strict=True):
+        assert episode.world.layout.clutter == same.world.layout.clutter and same.walkers == ()
+        np.testing.assert_array_equal(episode.path, same.path)
+
+
+def test_a_walker_walks_there_and_back_and_the_camera_sees_it_where_it_is(walking):
+    walking.seed(1)
+    walking.reset()
+    (walker,) = walking.episode.walkers
+    span, speed = math.dist(walker.a, walker.b), walker.speed_m
+    start, middle = walking.episode.start, np.add(walker.a, walker.b) / 2
+    looking = (start[0], start[1], math.atan2(middle[1] - start[1], middle[0] - start[0]))  # from the start, at it
+    entity = walking.renderer.clutter_entity_ids[-1]
+    positions, views = [], []
+    for _ in range(round(2 * span / speed)):  # one way there and back, turning in place at the start
+        walking.step(TURN_LEFT)
+        positions.append(np.array(walking.walkers[0].position))
+        views.append(walking.renderer.entity_view(looking)[0] == entity)
+    walked = [walker.at(speed * (k + 1)).position for k in range(len(positions))]
+    np.testing.assert_allclose(positions, walked)  # a step each env step: it never waited, the robot is 1 m away
+    along = [np.dot(p - walker.a, np.subtract(walker.b, walker.a)) / span**2 for p in positions]
+    assert min(along) >= -1e-9 and max(along) <= 1 + 1e-9  # it stays on its way
+    assert np.sign(np.diff(along)).tolist().count(-1) and np.sign(np.diff(along)).tolist().count(1)  # and turns back
+    assert min(view.sum() for view in views) > 0  # in view all the way
+    assert all(not np.array_equal(a, b) for a, b in zip(views, views[1:], strict=False))  # and seen moving
+
+
+def drive_the_path_blind(nav: HomeNavCore, seed: int) -> tuple[bool, bool, float]:
+    """The sub-goal follower on ``nav``: (success, clutter collision, the least gap between the robot's disc and
+    any obstacle over the episode)."""
+    nav.seed(seed)
+    out, gap = nav.reset(), math.inf
+    for _ in range(400):
+        angle, _ = nav.subgoal()
+        action = FORWARD if abs(angle) < math.radians(12) else TURN_LEFT if angle > 0 else TURN_RIGHT
+        out = nav.step(action)
+        gap = min(gap, float(nav.clearance(np.array(nav.pose[:2]))[0]) - nav.config.robot_radius)
+        if out["done"][0]:
+            break
+    return bool(out["success"][0]), nav.collided_with_clutter, gap
+
+
+def test_a_blind_driver_runs_into_walkers_that_wait_for_it_instead_of_walking_into_it():
+    walkers, empty = core(min_count=1, max_count=0, walkers=1), core(min_count=1, max_count=0)  # conf's min_count
+    runs = [(drive_the_path_blind(walkers, seed), drive_the_path_blind(empty, seed)) for seed in range(8)]
+    assert all(bare[0] for _, bare in runs)  # the planned path is free without them
+    assert sum(walked[1] for walked, _ in runs) >= 4  # a walker is a clutter collision for a driver without eyes
+    assert all(walked[2] >= 0.0 for walked, _ in runs)  # nobody walked into the robot
+
+
+def test_bad_walker_options_name_the_key():
+    with pytest.raises(ValueError, match="clutter.walkers"):
+        ClutterConfig(walkers=-1)
+    with pytest.raises(ValueError, match="clutter.walker_speed_m"):
+        ClutterConfig(walkers=1, walker_speed_m=0)
+    assert ClutterConfig(max_count=0, walkers=1).enabled and not ClutterConfig(max_count=0).enabled
