@@ -28,7 +28,8 @@ PROGRESS_MEASURES = ("euclidean", "geodesic")
 HOME_DRAWS = 10  # homes drawn per reset before the sampler's error stands (a rare RRT* miss in a pool home)
 FAILED_KEPT = 256  # failed episodes an env keeps for ``replay_failed`` (the oldest are dropped beyond)
 REPLAY_STREAM = 0x5EED  # with the episode seed, seeds the coin of ``replay_failed`` apart from the episode stream
-WALKER_GAP_M = 0.05  # a walker waits while its next position would come nearer the robot's disc than this
+WALKER_GAP_M = 0.05  # a walker waits while its next position would come nearer the robot's disc than this (plus
+# the collision margin: a walker must not leave the robot where every forward step crashes)
 
 
 @dataclass(frozen=True)
@@ -316,13 +317,14 @@ class HomeNavCore:
         return clearance if walkers is None else np.minimum(clearance, walkers.clearance(points))
 
     def _move_walkers(self) -> None:
-        """Each walker takes its next step unless it would then come within ``WALKER_GAP_M`` of the robot's disc
-        (it waits); the renderer shows them where they are."""
+        """Each walker takes its next step unless it would then come within ``WALKER_GAP_M`` (plus the collision
+        margin) of the robot's disc (it waits); the renderer shows them where they are."""
         cfg, fixed = self.config, len(self._world.layout.clutter)
+        keep = WALKER_GAP_M + cfg.collision_margin
         for i, walker in enumerate(self.episode.walkers):
             person = walker.at(self._walked[i] + walker.speed_m)
             gap = items_footprints((person,), cfg.robot_height).clearance(self._pose[None, :2])[0] - cfg.robot_radius
-            if gap < WALKER_GAP_M:
+            if gap < keep:
                 continue
             self._walked[i] += walker.speed_m
             self._walkers[i] = person

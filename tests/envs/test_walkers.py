@@ -18,8 +18,10 @@ SMALL = {"image_size": 16, "planner_min_iterations": 200}
 SEEDS = range(6)
 
 
-def core(**clutter) -> HomeNavCore:
-    return HomeNavCore(HomeNavConfig(layout=HOMES, sensors=("semantic",), clutter=clutter, **SMALL), seed=0)
+def core(collision_margin: float = 0.0, **clutter) -> HomeNavCore:
+    config = HomeNavConfig(layout=HOMES, sensors=("semantic",), clutter=clutter, collision_margin=collision_margin,
+                           **SMALL)  # fmt: skip
+    return HomeNavCore(config, seed=0)
 
 
 @pytest.fixture(scope="module")
@@ -96,12 +98,14 @@ def drive_the_path_blind(nav: HomeNavCore, seed: int) -> tuple[bool, bool, float
     return bool(out["success"][0]), nav.collided_with_clutter, gap
 
 
-def test_a_blind_driver_runs_into_walkers_that_wait_for_it_instead_of_walking_into_it():
-    walkers, empty = core(min_count=1, max_count=0, walkers=1), core(min_count=1, max_count=0)  # conf's min_count
+@pytest.mark.parametrize("margin", [0.0, 0.08])
+def test_a_blind_driver_runs_into_walkers_that_wait_for_it_instead_of_walking_into_it(margin):
+    walkers = core(margin, min_count=1, max_count=0, walkers=1)  # conf's min_count: the walkers alone
+    empty = core(margin, min_count=1, max_count=0)
     runs = [(drive_the_path_blind(walkers, seed), drive_the_path_blind(empty, seed)) for seed in range(8)]
     assert all(bare[0] for _, bare in runs)  # the planned path is free without them
     assert sum(walked[1] for walked, _ in runs) >= 4  # a walker is a clutter collision for a driver without eyes
-    assert all(walked[2] >= 0.0 for walked, _ in runs)  # nobody walked into the robot
+    assert all(walked[2] >= margin for walked, _ in runs)  # nobody walked into the robot, nor into its margin
 
 
 def test_bad_walker_options_name_the_key():
