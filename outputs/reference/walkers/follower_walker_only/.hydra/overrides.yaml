@@ -1,0 +1,6 @@
+- checkpoint=[]
+- baselines=[follower]
+- env.clutter.walkers=1
+- env.clutter.max_count=0
+- trials=50
+- columns=[seen,unseen]
