@@ -63,3 +63,13 @@ def test_save_topdown_aspect_follows_the_room(tmp_path):
     square = read_png(save_topdown(tmp_path / "square.png", load_layout("empty_room")))  # 5 m x 5 m
     assert wide.shape[1] == square.shape[1]
     assert wide.shape[0] < square.shape[0]
+
+
+def test_a_walkers_way_is_drawn_in_the_clutter_colour(tmp_path, layout):
+    plain = read_png(save_topdown(tmp_path / "plain.png", layout, **overlays()))
+    walked = read_png(save_topdown(tmp_path / "walked.png", layout, **overlays(), walks=[((2.0, 1.0), (2.0, 2.5))]))
+
+    def purple(image):  # pixels of CLUTTER_COLOR (the layout has no clutter; anti-aliasing gives a few)
+        return int((np.abs(image.astype(int) - [0x7B, 0x3F, 0xA0]).sum(axis=-1) < 60).sum())
+
+    assert purple(walked) > purple(plain) + 100  # a 1.5 m dashed line and its legend entry
