@@ -26,10 +26,13 @@ def describe_inputs(env: dict) -> str:
     memory += [f"{frames}-frame stack"] if frames > 1 else []
     stall = env.get("stall_meter", 0)
     memory += [f"a stall meter of {stall} steps"] if stall else []
-    bins = env.get("obstacle_memory", 0)
-    memory += [f"a {bins}-bin obstacle memory of {env['obstacle_memory_range']:g} m"] if bins else []
-    return (f"`{env['input']}` ({env['image_size']} px, {env['camera_fov_deg']:g} deg camera"
-            f"{''.join(', ' + m for m in memory)}), trained on layouts {', '.join(env['layout'])}")  # fmt: skip
+    bins, blind = env.get("obstacle_memory", 0), env["input"] == "blind"
+    mapped = f" of the planner's map{' alone' if blind else ' and the views'}" if env.get("obstacle_memory_map") else ""
+    memory += [f"a {bins}-bin obstacle memory of {env['obstacle_memory_range']:g} m{mapped}"] if bins else []
+    size = env["image_size"]
+    image = f"a constant {size} px image" if blind else f"{size} px, {env['camera_fov_deg']:g} deg camera"
+    inputs = "".join(", " + m for m in memory)
+    return f"`{env['input']}` ({image}{inputs}), trained on layouts {', '.join(env['layout'])}"
 
 
 def describe_training(state: dict) -> list[str]:

@@ -89,6 +89,9 @@ def test_the_card_names_every_memory_the_network_reads():
            "previous_action": 4, "obstacle_memory": 24, "obstacle_memory_range": 2.0}  # fmt: skip
     assert describe_inputs(env) == ("`semantic` (64 px, 120 deg camera, last 4 actions, a 24-bin obstacle memory of "
                                     "2 m), trained on layouts living_room")  # fmt: skip
+    blind = env | {"input": "blind", "obstacle_memory_map": True}
+    assert describe_inputs(blind) == ("`blind` (a constant 64 px image, last 4 actions, a 24-bin obstacle memory of "
+                                      "2 m of the planner's map alone), trained on layouts living_room")  # fmt: skip
 
 
 def test_the_card_names_a_training_rule_that_ends_stalled_episodes():
