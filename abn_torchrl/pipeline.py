@@ -125,7 +125,7 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
         poses = trajectory_poses(rollout)
         save_topdown(
             run_dir / "maps" / f"topdown_{name}_seed{seed}.png",
-            episode.world.layout,
+            env.core.layout_now,
             robot_height=env_config.robot_height,
             start=episode.start,
             goal=episode.goal,

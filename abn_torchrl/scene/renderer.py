@@ -189,9 +189,10 @@ class HomeRenderer:
     def move_clutter(self, index: int, item: Furniture) -> None:
         """Put clutter item ``index`` where ``item`` stands (the same kind, size and colours: a walker's next
         pose); the next picture shows it there."""
-        if item.kind != self._clutter[index].kind or item.size != self._clutter[index].size:
-            raise ValueError(f"move_clutter moves item {index} ({self._clutter[index].kind}); got a {item.kind} "
-                             "of another size")  # fmt: skip
+        placed = self._clutter[index]
+        if (item.kind, item.size) != (placed.kind, placed.size):
+            raise ValueError(f"move_clutter moves clutter item {index} (a {placed.kind} of size {placed.size}), "
+                             f"got a {item.kind} of size {item.size}")  # fmt: skip
         self._clutter_entities[index].set_pose(sapien.Pose([*item.position, 0.0], _yaw_quat(item.yaw)))
         self._clutter = (*self._clutter[:index], item, *self._clutter[index + 1 :])
         self._picture_pose = None

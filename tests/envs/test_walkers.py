@@ -79,6 +79,10 @@ def test_a_walker_walks_there_and_back_and_the_camera_sees_it_where_it_is(walkin
     along = [np.dot(p - walker.a, np.subtract(walker.b, walker.a)) / span**2 for p in positions]
     assert min(along) >= -1e-9 and max(along) <= 1 + 1e-9  # it stays on its way
     assert np.sign(np.diff(along)).tolist().count(-1) and np.sign(np.diff(along)).tolist().count(1)  # and turns back
+    with pytest.raises(ValueError, match="move_clutter moves clutter item"):
+        walking.renderer.move_clutter(
+            len(walking.renderer.clutter_entity_ids) - 1, walking.episode.world.layout.furniture[0]
+        )
     assert min(view.sum() for view in views) > 0  # in view all the way
     assert all(not np.array_equal(a, b) for a, b in zip(views, views[1:], strict=False))  # and seen moving
 
