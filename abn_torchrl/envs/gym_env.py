@@ -114,13 +114,14 @@ class HomeNavGymEnv(gym.Env):
         ax = fig.add_subplot()
         draw_layout(
             ax,
-            episode.world.layout,
+            self.core.layout_now,
             cfg.robot_height,
             goal=episode.goal,
             path=episode.path,
             subgoals=episode.subgoals,
             trajectory=np.array(self._trajectory),
             robot_radius=cfg.robot_radius,
+            walks=[(walker.a, walker.b) for walker in episode.walkers],
         )
         x, y, yaw = self.core.pose
         ax.add_patch(Circle((x, y), cfg.robot_radius, fill=False, color="#1b9e3e", lw=1.5, zorder=7))
