@@ -114,6 +114,10 @@ def _along(path: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray]:
     return path[k] + t * (path[k + 1] - path[k]), np.array([-direction[1], direction[0]])
 
 
+def _length(path: np.ndarray) -> float:
+    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+
+
 def densify(path: np.ndarray, step: float = 0.02) -> np.ndarray:
     """Points along a polyline no more than ``step`` apart (its vertices included)."""
     pieces = [np.linspace(a, b, max(2, math.ceil(np.linalg.norm(b - a) / step) + 1))
@@ -152,9 +156,7 @@ class ClutterPlacer:
         count = int(rng.integers(cfg.min_count, cfg.max_count + 1)) if cfg.max_count else 0  # walkers alone
         if count == 0:
             return ()
-        obstacles = [box.rect for box in layout.wall_boxes() if box.z0 < self.robot_height]
-        obstacles += [item.rect for item in layout.furniture]
-        obstacles += [pose.rect for walker in walkers for pose in walker.route()]
+        obstacles = self._mapped(layout) + [pose.rect for walker in walkers for pose in walker.route()]
         dense_path = densify(path)
         for _ in range(cfg.max_tries):
             items: list[Furniture] = []
@@ -173,10 +175,7 @@ class ClutterPlacer:
         its way keeps clear of the start and goal and overlaps no wall, furniture or other walker's way; None if
         one finds no room in 50 draws. Drawn before the standing items (which keep off their ways); without
         walkers nothing is drawn, so the episode stream is that of the same seed before walkers existed."""
-        cfg, placed = self.config, []
-        obstacles = [box.rect for box in layout.wall_boxes() if box.z0 < self.robot_height]
-        obstacles += [item.rect for item in layout.furniture]
-        length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+        cfg, placed, obstacles, length = self.config, [], self._mapped(layout), _length(path)
         spec, walkers = CLUTTER_KINDS["person"], []
         for _ in range(cfg.walkers):
             for _ in range(50):
@@ -198,8 +197,7 @@ class ClutterPlacer:
         return tuple(walkers)
 
     def _draw_item(self, layout, path, dense_path, start, goal, obstacles, placed, blocking, rng) -> Furniture | None:
-        cfg = self.config
-        length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+        cfg, length = self.config, _length(path)
         for _ in range(50):
             kind = cfg.kinds[int(rng.integers(len(cfg.kinds)))]
             spec = CLUTTER_KINDS[kind]
@@ -219,6 +217,12 @@ class ClutterPlacer:
             if (items_footprints((item,), self.robot_height).clearance(dense_path) < self.robot_radius).any():
                 return item
         return None
+
+    def _mapped(self, layout: Layout) -> list:
+        """The rects of what the map holds below the robot's height: wall pieces and furniture."""
+        return [box.rect for box in layout.wall_boxes() if box.z0 < self.robot_height] + [
+            item.rect for item in layout.furniture
+        ]
 
     def _fits(self, item: Furniture, layout: Layout, start, goal, obstacles, placed) -> bool:
         if not inside_room(item, layout.size):

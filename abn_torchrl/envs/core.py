@@ -262,8 +262,7 @@ class HomeNavCore:
         )  # fmt: skip
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]
-        self._walkers: list[Furniture] = []  # the walkers where they are now (``episode.walkers``)
-        self._walked = np.zeros(0)
+        self._walked = np.zeros(0)  # metres each of ``episode.walkers`` has walked
         self._walker_footprints: Footprints | None = None
         self._pose = np.zeros(3)
         self.progress: PathProgress | None = None
@@ -327,9 +326,8 @@ class HomeNavCore:
             if gap < keep:
                 continue
             self._walked[i] += walker.speed_m
-            self._walkers[i] = person
             self.renderer.move_clutter(fixed + i, person)
-        self._walker_footprints = items_footprints(tuple(self._walkers), cfg.robot_height)
+        self._walker_footprints = items_footprints(self.walkers, cfg.robot_height)
 
     def _new_worlds(self, rng: np.random.Generator) -> tuple[World, World]:
         """The next episode's world and the world its start, goal and path are planned on."""
@@ -373,9 +371,8 @@ class HomeNavCore:
         cfg = self.config
         self.renderer.load(self.episode.world.layout)
         self._world = self.episode.fixed_world  # the walkers' footprints move apart from it
-        self._walkers = [walker.at(0.0) for walker in self.episode.walkers]
-        self._walked = np.zeros(len(self._walkers))
-        self._walker_footprints = items_footprints(tuple(self._walkers), cfg.robot_height) if self._walkers else None
+        self._walked = np.zeros(len(self.episode.walkers))
+        self._walker_footprints = items_footprints(self.walkers, cfg.robot_height) if self.episode.walkers else None
         self._pose = np.array(self.episode.start, dtype=np.float64)
         self.progress = PathProgress(
             self.episode.path, self.episode.subgoals, cfg.subgoal_radius, cfg.subgoal_track_radius,
@@ -433,7 +430,7 @@ class HomeNavCore:
                 self.progress.index = len(self.episode.subgoals) - 1
                 reward += cfg.rewards.goal
                 self.succeeded = True
-        if self._walkers:
+        if self.episode.walkers:
             self._move_walkers()
         self._steps += 1
         terminated = collision or success
@@ -468,13 +465,14 @@ class HomeNavCore:
     @property
     def walkers(self) -> tuple[Furniture, ...]:
         """The walkers (``episode.walkers``) where they are now."""
-        return tuple(self._walkers)
+        walkers = self.episode.walkers if self.episode is not None else ()
+        return tuple(walker.at(walked) for walker, walked in zip(walkers, self._walked, strict=True))
 
     @property
     def layout_now(self) -> Layout:
         """The episode's home as it stands now: ``episode.world``'s layout with the walkers where they are."""
         layout = self._world.layout
-        return dataclasses.replace(layout, clutter=layout.clutter + self.walkers) if self._walkers else layout
+        return dataclasses.replace(layout, clutter=layout.clutter + self.walkers) if self.episode.walkers else layout
 
     @property
     def pose(self) -> tuple[float, float, float]:

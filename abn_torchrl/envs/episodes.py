@@ -73,8 +73,7 @@ class Episode:
         """``world`` without the walkers: what stands still for the whole episode."""
         if not self.walkers:
             return self.world
-        layout = self.world.layout
-        return World(dataclasses.replace(layout, clutter=layout.clutter[: -len(self.walkers)]), self.world.robot_height)
+        return self.home.with_clutter(self.world.layout.clutter[: -len(self.walkers)])
 
 
 @dataclass(frozen=True)
