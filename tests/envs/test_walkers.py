@@ -3,16 +3,23 @@ one is a clutter collision, and that they wait for the robot instead of walking 
 
 from __future__ import annotations
 
+import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
+from omegaconf import OmegaConf
 
+from abn_torchrl.envs import baseline_policy, make_env
 from abn_torchrl.envs.clutter import ClutterConfig, densify
 from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT, HomeNavConfig, HomeNavCore
+from abn_torchrl.envs.evaluation import run_trial
+from abn_torchrl.evaluate import column_env, evaluation_config
 from abn_torchrl.scene.geometry import rects_overlap
 from abn_torchrl.scene.layout import items_footprints
 
+ROOT = Path(__file__).resolve().parents[2]
 HOMES = ("living_room", "living_dining", "bedroom_corridor")
 SMALL = {"image_size": 16, "planner_min_iterations": 200}
 SEEDS = range(6)
@@ -54,11 +61,17 @@ def test_a_walker_crosses_the_planned_path_clear_of_what_stands_and_of_start_and
             assert (items_footprints((pose,), 1.0).clearance(ends) >= 1.0).all(), seed
 
 
-def test_without_walkers_the_episodes_are_those_of_before():
-    before, now = core(min_count=1, max_count=2), core(min_count=1, max_count=2, walkers=0)
-    for (_, episode), (_, same) in zip(episodes(before), episodes(now), strict=True):
-        assert episode.world.layout.clutter == same.world.layout.clutter and same.walkers == ()
-        np.testing.assert_array_equal(episode.path, same.path)
+def test_without_walkers_the_held_out_episodes_are_those_of_the_reference_table():
+    """Table I in ``outputs/reference/navigation_clutter/`` was evaluated before walkers existed: the blind follower's
+    first seen trials repeat step for step (its collisions depend on where the clutter stands)."""
+    cfg = evaluation_config()
+    env = make_env(OmegaConf.to_container(column_env(cfg.env, "seen", cfg.homes, None), resolve=True))
+    rows = json.loads((ROOT / "outputs/reference/navigation_clutter/navigation.json").read_text())
+    (follower,) = [row for row in rows if row["agent"] == "follower" and row["column"] == "seen"]
+    for before in follower["trials_detail"][:4]:
+        again = run_trial(env, baseline_policy("follower", env), before["seed"])
+        assert (again["steps"], again["collision"]) == (before["steps"], before["collision"]), before["seed"]
+        assert again["travelled_m"] == pytest.approx(before["travelled_m"], abs=1e-5)
 
 
 def test_a_walker_walks_there_and_back_and_the_camera_sees_it_where_it_is(walking):
