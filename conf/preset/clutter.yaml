@@ -1,8 +1,9 @@
 # @package _global_
-# The recipe of the committed clutter agents (docs/dqn.md: v16, `checkpoints/dqn_semantic_seed2.pt`): the paper
-# preset's learning rate and evaluation, plus memory of the last 4 actions, a 120-degree camera, shaped rewards
-# (a step cost, geodesic progress, a harder crash), 3-step returns, a larger replay and the final selection of
-# best.pt among the top 3 periodic evaluations. 638 528 frames take about 60 minutes on 2 CPUs.
+# The clutter task's training recipe (docs/dqn.md: v16, `outputs/reference/probes_clutter/v16_crash15/`; the committed
+# agents add preset=memory_margin over it): the paper preset's learning rate and evaluation, plus memory of the last 4
+# actions, a 120-degree camera, shaped rewards (a step cost, geodesic progress, a harder crash), 3-step returns, a
+# larger replay and the final selection of best.pt among the top 3 periodic evaluations. 638 528 frames take about 60
+# minutes on 2 CPUs.
 defaults:
   - paper
   - _self_

@@ -1,4 +1,5 @@
-# Three semantic DQNs trained with preset=paper and seeds 0, 1, 2, each with its attention branch.
+# The three committed semantic DQNs (preset=memory_margin, seeds 0, 100000 and 200000: v48, v52 and v60), each
+# with its attention branch.
 seed0:
   dqn: checkpoints/dqn_semantic.pt
   branch: checkpoints/attention_semantic.pt

@@ -62,8 +62,9 @@ def test_a_walker_crosses_the_planned_path_clear_of_what_stands_and_of_start_and
 
 
 def test_without_walkers_the_held_out_episodes_are_those_of_the_reference_table():
-    """Table I in ``outputs/reference/navigation_clutter/`` was evaluated before walkers existed: the blind follower's
-    first seen trials repeat step for step (its collisions depend on where the clutter stands)."""
+    """The blind follower's trials in Table I (``outputs/reference/navigation_clutter/``) are those from before walkers
+    existed (its 150 trials there equal the 2026-12-17 table's in every field): its first seen trials repeat step for
+    step (its collisions depend on where the clutter stands)."""
     cfg = evaluation_config()
     env = make_env(OmegaConf.to_container(column_env(cfg.env, "seen", cfg.homes, None), resolve=True))
     rows = json.loads((ROOT / "outputs/reference/navigation_clutter/navigation.json").read_text())
