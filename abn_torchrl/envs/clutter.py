@@ -13,6 +13,8 @@ from abn_torchrl.scene.clutter import CLUTTER_KINDS
 from abn_torchrl.scene.geometry import ClearanceMap, Footprints, rects_overlap
 from abn_torchrl.scene.layout import Furniture, Layout, inside_room, items_footprints
 
+MAX_WALKER_STEP_M = min(CLUTTER_KINDS["person"].size_min[:2])  # a person's least depth: its poses overlap step to step
+
 
 @dataclass(frozen=True)
 class ClutterConfig:
@@ -71,6 +73,11 @@ class ClutterConfig:
             value = getattr(self, name)
             if not isinstance(value, int | float) or isinstance(value, bool) or value <= 0:
                 raise ValueError(f"clutter.{name} must be a positive number, got {value!r}")
+        if self.walker_speed_m > MAX_WALKER_STEP_M:
+            raise ValueError(
+                f"clutter.walker_speed_m must be at most {MAX_WALKER_STEP_M} m per step (a person's least "
+                f"depth: a longer step could pass the robot between two checks), got {self.walker_speed_m}"
+            )
 
     @property
     def enabled(self) -> bool:

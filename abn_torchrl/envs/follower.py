@@ -65,8 +65,9 @@ def clear_path(
 
 
 def true_map_path(episode: Episode, robot_radius: float, seed: int = 0) -> np.ndarray | None:
-    """The oracle's path: from the episode's start to its goal on the true map (clutter included)."""
-    world = episode.world
+    """The oracle's path: from the episode's start to its goal on the true map of what stands (clutter included;
+    walkers, who wait for the robot, have no fixed place to plan around)."""
+    world = episode.fixed_world
     start, goal = episode.start[:2], episode.goal
     return clear_path(world.clearance_map, world.layout.bounds, start, goal, robot_radius, seed=seed)
 
@@ -140,11 +141,12 @@ class SeenClutter:
         return bool(sighted)
 
     def clearance_map(self, core: HomeNavCore) -> ClearanceMap:
-        """The clearance grid of the episode's map with the seen items added (kept until one more is seen)."""
+        """The clearance grid of the episode's map with the seen items added, a walker where it stood when the grid
+        was built (kept until one more is seen)."""
         if self._grid is None:
             episode = core.episode
             home = episode.map.clearance_map
-            items = [episode.world.layout.clutter[i] for i in sorted(self.items)]
+            items = [core.layout_now.clutter[i] for i in sorted(self.items)]  # a walker where it is now
             self._grid = home.with_values(core.sampler.clutter.true_clearance(home, items)) if items else home
         return self._grid
 

@@ -7,7 +7,7 @@ import functools
 import math
 import os
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -195,6 +195,7 @@ class HomeRenderer:
                              f"got a {item.kind} of size {item.size}")  # fmt: skip
         self._clutter_entities[index].set_pose(sapien.Pose([*item.position, 0.0], _yaw_quat(item.yaw)))
         self._clutter = (*self._clutter[:index], item, *self._clutter[index + 1 :])
+        self.layout = replace(self.layout, clutter=self._clutter)  # loading the episode's layout again puts it back
         self._picture_pose = None
 
     @contextlib.contextmanager

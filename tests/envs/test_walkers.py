@@ -101,6 +101,29 @@ def test_a_walker_walks_there_and_back_and_the_camera_sees_it_where_it_is(walkin
     assert all(not np.array_equal(a, b) for a, b in zip(views, views[1:], strict=False))  # and seen moving
 
 
+def test_the_same_episode_again_draws_its_walker_where_it_starts(walking):
+    """A replayed episode (``env.replay_failed``, a gym reset to the same seed) loads the layout it loaded before: the
+    camera must show the walker back at its start, where the collision checks put it, not where it stopped."""
+    walking.seed(1)
+    walking.reset()
+    start = walking.episode.start
+    (walker,) = walking.episode.walkers
+    middle = np.add(walker.a, walker.b) / 2
+    looking = (start[0], start[1], math.atan2(middle[1] - start[1], middle[0] - start[0]))
+
+    def walker_pixels():
+        return walking.renderer.entity_view(looking)[0] == walking.renderer.clutter_entity_ids[-1]
+
+    fresh = walker_pixels()
+    for _ in range(6):
+        walking.step(TURN_LEFT)
+    assert not np.array_equal(walker_pixels(), fresh)  # it walked
+    walking.seed(1)
+    walking.reset()
+    np.testing.assert_allclose(walking.walkers[0].position, walker.at(0.0).position)
+    np.testing.assert_array_equal(walker_pixels(), fresh)
+
+
 def drive_the_path_blind(nav: HomeNavCore, seed: int) -> tuple[bool, bool, float]:
     """The sub-goal follower on ``nav``: (success, clutter collision, the least gap between the robot's disc and
     any obstacle over the episode)."""
@@ -131,4 +154,6 @@ def test_bad_walker_options_name_the_key():
         ClutterConfig(walkers=-1)
     with pytest.raises(ValueError, match="clutter.walker_speed_m"):
         ClutterConfig(walkers=1, walker_speed_m=0)
+    with pytest.raises(ValueError, match=r"clutter.walker_speed_m must be at most 0.22"):
+        ClutterConfig(walkers=1, walker_speed_m=0.5)  # it could pass the robot between two checks
     assert ClutterConfig(max_count=0, walkers=1).enabled and not ClutterConfig(max_count=0).enabled
