@@ -471,8 +471,8 @@ class HomeNavCore:
     @property
     def layout_now(self) -> Layout:
         """The episode's home as it stands now: ``episode.world``'s layout with the walkers where they are."""
-        layout = self._world.layout
-        return dataclasses.replace(layout, clutter=layout.clutter + self.walkers) if self.episode.walkers else layout
+        layout, walkers = self._world.layout, self.walkers
+        return dataclasses.replace(layout, clutter=layout.clutter + walkers) if walkers else layout
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -146,7 +146,8 @@ class SeenClutter:
         if self._grid is None:
             episode = core.episode
             home = episode.map.clearance_map
-            items = [core.layout_now.clutter[i] for i in sorted(self.items)]  # a walker where it is now
+            clutter = core.layout_now.clutter  # a walker where it is now
+            items = [clutter[i] for i in sorted(self.items)]
             self._grid = home.with_values(core.sampler.clutter.true_clearance(home, items)) if items else home
         return self._grid
 

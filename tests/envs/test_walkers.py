@@ -15,6 +15,7 @@ from abn_torchrl.envs import baseline_policy, make_env
 from abn_torchrl.envs.clutter import ClutterConfig, densify
 from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT, HomeNavConfig, HomeNavCore
 from abn_torchrl.envs.evaluation import run_trial
+from abn_torchrl.envs.follower import true_map_path
 from abn_torchrl.evaluate import column_env, evaluation_config
 from abn_torchrl.scene.geometry import rects_overlap
 from abn_torchrl.scene.layout import items_footprints
@@ -122,6 +123,15 @@ def test_the_same_episode_again_draws_its_walker_where_it_starts(walking):
     walking.reset()
     np.testing.assert_allclose(walking.walkers[0].position, walker.at(0.0).position)
     np.testing.assert_array_equal(walker_pixels(), fresh)
+
+
+def test_the_oracle_plans_through_where_a_walker_starts(walking):
+    """A walker has no fixed place: the oracle plans on what stands (``episode.fixed_world``), so its path may cross a
+    walker's start pose, which planning on ``episode.world`` would keep the robot's radius away from."""
+    radius, height = walking.config.robot_radius, walking.config.robot_height
+    gaps = [items_footprints((episode.walkers[0].at(0.0),), height).clearance(densify(true_map_path(episode, radius)))
+            for _, episode in episodes(walking, range(3))]  # fmt: skip
+    assert min(float(gap.min()) for gap in gaps) < radius
 
 
 def drive_the_path_blind(nav: HomeNavCore, seed: int) -> tuple[bool, bool, float]:
