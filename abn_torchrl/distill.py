@@ -32,7 +32,12 @@ from abn_torchrl.distillation import (
 )
 from abn_torchrl.envs import make_env
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses
-from abn_torchrl.explain.figures import save_per_action_average, save_rollout_gif, save_subgoal_sweep
+from abn_torchrl.explain.figures import (
+    episode_overlay,
+    save_per_action_average,
+    save_rollout_gif,
+    save_subgoal_sweep,
+)
 from abn_torchrl.explain.paper_figures import SWEEP_ANGLES, sweep_maps
 from abn_torchrl.modules import AttentionBranch, ExplainedQNetwork, NavQNetwork, make_explained_policy
 from abn_torchrl.record import plot_learning_curves, read_csv_scalars
@@ -73,12 +78,11 @@ def write_maps(dqn: NavQNetwork, branch: AttentionBranch, val: TensorDictBase, e
         env = make_env(env_cfg | {"max_steps": cfg.maps.gif_max_steps, "layout": [layout_name]})
         with torch.no_grad():
             rollout = rollout_episode(env, policy, cfg.seed + 10_000 + i)
-        episode = base_env(env).episode
-        poses = trajectory_poses(rollout)
-        save_rollout_gif(maps_dir / f"rollout_{episode.world.layout.name}.gif", episode.world.layout, poses,
-                         rollout["image"].numpy(), rollout["attention_map"].numpy(), rollout["action"].numpy(),
-                         input_type, {"start": episode.start, "goal": episode.goal, "path": episode.path,
-                                      "subgoals": episode.subgoals})  # fmt: skip
+        nav = base_env(env)
+        episode = nav.episode
+        save_rollout_gif(maps_dir / f"rollout_{episode.world.layout.name}.gif", nav.core.layouts_so_far(),
+                         trajectory_poses(rollout), rollout["image"].numpy(), rollout["attention_map"].numpy(),
+                         rollout["action"].numpy(), input_type, episode_overlay(episode))  # fmt: skip
     return per_action
 
 

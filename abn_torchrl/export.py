@@ -40,7 +40,12 @@ def describe_training(state: dict) -> list[str]:
     train = state["config"]["train"]
     lines = [f"- frames: {state['frames']} ({state['updates']} optimiser steps, {train['num_workers']} collector "
              "workers)"]  # fmt: skip
+    if train.get("init_from"):
+        lines += [f"- fine-tuned: started from the network of `{train['init_from']}` (`train.init_from`); the frames "
+                  "above are this run's alone"]  # fmt: skip
     env = state["config"].get("env", {})
+    if env.get("clutter", {}).get("walkers"):
+        lines += [f"- {env['clutter']['walkers']} walking person(s) crossed the planned path (`env.clutter.walkers`)"]
     if env.get("collision_margin"):
         lines += [f"- training crashes {100 * env['collision_margin']:g} cm before contact (`env.collision_margin`; "
                   "evaluated at the true radius)"]  # fmt: skip

@@ -137,9 +137,12 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
         )
         if real is None:
             real = HomeRenderer(env.config.camera, get_appearance("real"))
-        real.load(episode.world.layout)
         picks = np.linspace(0, len(rollout) - 1, cfg.tour.frames_in_strip).round().astype(int)
-        real_views = [real.render(tuple(poses[i]), SENSORS, np.random.default_rng(i)) for i in picks]
+        homes = env.core.layouts_so_far()  # the walkers where each step found them
+        real_views = []
+        for i in picks:
+            real.load(homes[i])
+            real_views.append(real.render(tuple(poses[i]), SENSORS, np.random.default_rng(i)))
         save_ego_strip(
             run_dir / "views" / f"ego_{name}_seed{seed}.png",
             {

@@ -36,7 +36,7 @@ from abn_torchrl.config import (
 )
 from abn_torchrl.envs.evaluation import base_env, rollout_episode, trajectory_poses, trial_record
 from abn_torchrl.envs.real_proxy import make_real_proxy_env
-from abn_torchrl.explain.figures import save_rollout_gif
+from abn_torchrl.explain.figures import episode_overlay, save_rollout_gif
 from abn_torchrl.modules import MAP_VARIANTS, make_explained_policy
 from abn_torchrl.scene import available_layouts
 
@@ -85,11 +85,11 @@ def real_demo(cfg: DemoJob, run_dir: Path) -> dict:
         env = make_real_proxy_env(env_cfg | {"layout": [name], "max_steps": cfg.max_steps}, segnet)
         with torch.no_grad():
             rollout = rollout_episode(env, policy, cfg.seed + i)
-        episode = base_env(env).episode
-        shown = {"start": episode.start, "goal": episode.goal, "path": episode.path, "subgoals": episode.subgoals}
-        save_rollout_gif(run_dir / f"real_demo_{name}.gif", episode.world.layout, trajectory_poses(rollout),
+        nav = base_env(env)
+        save_rollout_gif(run_dir / f"real_demo_{name}.gif", nav.core.layouts_so_far(), trajectory_poses(rollout),
                          rollout["image"].numpy(), rollout["attention_map"].numpy(), rollout["action"].numpy(),
-                         "semantic", shown, fps=cfg.fps, camera=rollout["rgb"].numpy())  # fmt: skip
+                         "semantic", episode_overlay(nav.episode), fps=cfg.fps,
+                         camera=rollout["rgb"].numpy())  # fmt: skip
         record = trial_record(env, rollout, cfg.seed + i)
         outcomes[name] = {key: value for key, value in record.items() if key != "trajectory"}
         env.close()

@@ -115,6 +115,7 @@ class TrainConfig:
     """``conf/train``: the DQN's training (``python -m abn_torchrl.train_dqn``; see ``conf/train/dqn.yaml``)."""
 
     frames: int = MISSING
+    init_from: str | None = MISSING
     max_minutes: float | None = MISSING
     num_workers: int = MISSING
     collector: str = MISSING

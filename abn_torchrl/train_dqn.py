@@ -110,6 +110,23 @@ def validate(cfg: DictConfig) -> None:
                           f"({cfg.env.image_size}): a shift moves the image by up to that many pixels")  # fmt: skip
     if cfg.model.recurrent_hidden or t.sequence_replay:
         check_sequences(t)
+    if t.init_from:
+        if cfg.get("resume"):
+            raise ConfigError(f"train.init_from ({t.init_from}) starts a new run from another run's network; resume= "
+                              f"({cfg.resume}) continues a run with its own: give one of them")  # fmt: skip
+        initial_weights(cfg)
+
+
+def initial_weights(cfg: DictConfig) -> dict:
+    """The network and target network stored in ``train.init_from``, checked to fit this config's network."""
+    path = cfg.train.init_from
+    try:
+        stored = load_checkpoint(path, "dqn")["loss"]
+        load_state(DQNLoss(make_q_actor(build_network(cfg)), delay_value=True, action_space="categorical"), stored,
+                   "network", path)  # fmt: skip
+    except CheckpointError as err:
+        raise ConfigError(f"train.init_from: {err}") from None
+    return stored
 
 
 def check_sequences(t: DictConfig) -> None:
@@ -369,9 +386,13 @@ def checkpoint_run(checkpoints: Path, learner: Learner, state: TrainState, cfg: 
 def restore(cfg: DictConfig, run_dir: Path, learner: Learner, state: TrainState) -> None:
     """Continue from ``resume`` or the run folder's own checkpoint, if there is one: weights, optimiser,
     exploration, run state, RNG and (``train.save_replay``) the replay buffer; the CSV curves are cut back to
-    the checkpoint, and the source's ``best.pt`` is copied into a new run folder."""
+    the checkpoint, and the source's ``best.pt`` is copied into a new run folder. A new run with
+    ``train.init_from`` starts from that checkpoint's network weights alone."""
     resume = resolve_resume(cfg, run_dir)
     if resume is None:
+        if cfg.train.init_from:
+            load_state(learner.loss, initial_weights(cfg), "network", cfg.train.init_from)
+            print(f"starting from the network of {cfg.train.init_from}")
         return
     stored = load_checkpoint(resume, "dqn")
     if not cfg.resume:

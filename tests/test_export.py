@@ -111,3 +111,14 @@ def test_the_card_names_the_training_env_s_collision_margin_failure_replay_and_p
         "- a training reset replayed a failed episode with probability 0.5 (`env.replay_failed`)",
         "- proximity reward -0.25 x (1 - gap / 0.15 m) (`env.rewards.proximity`)",
     ]
+
+
+def test_the_card_names_a_fine_tuned_agents_start_and_its_walkers():
+    train = {"num_workers": 2, "init_from": "checkpoints/dqn_semantic.pt"}
+    env = {"clutter": {"walkers": 1}}
+    state = {"frames": 100, "updates": 3, "wall_time_s": 90.0, "config": {"train": train, "env": env}}
+    assert describe_training(state)[1:3] == [
+        "- fine-tuned: started from the network of `checkpoints/dqn_semantic.pt` (`train.init_from`); the frames above "
+        "are this run's alone",
+        "- 1 walking person(s) crossed the planned path (`env.clutter.walkers`)",
+    ]

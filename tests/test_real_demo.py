@@ -23,12 +23,13 @@ def test_the_gif_has_one_frame_per_step(tmp_path):
     episode = {"start": (1.0, 1.0, 0.0), "goal": (2.0, 1.0), "path": poses[:, :2], "subgoals": poses[1:, :2]}
     camera = rng.integers(0, 256, (steps, size, size, 3), dtype=np.uint8)
     maps, actions = rng.random((steps, size, size)), np.array([0, 1, 2])
-    path = save_rollout_gif(tmp_path / "demo.gif", load_layout("empty_room"), poses, onehot, maps, actions,
-                            "semantic", episode, camera=camera)  # fmt: skip
+    homes = [load_layout("empty_room")] * (steps + 1)
+    path = save_rollout_gif(tmp_path / "demo.gif", homes, poses, onehot, maps, actions, "semantic", episode,
+                            camera=camera)  # fmt: skip
     frames = imageio.mimread(path)
     assert len(frames) == steps and frames[0].shape[1] > 3 * frames[0].shape[0]  # four panels side by side
-    without_camera = imageio.mimread(save_rollout_gif(tmp_path / "sim.gif", load_layout("empty_room"), poses, onehot,
-                                                      maps, actions, "semantic", episode))  # fmt: skip
+    without_camera = imageio.mimread(save_rollout_gif(tmp_path / "sim.gif", homes, poses, onehot, maps, actions,
+                                                      "semantic", episode))  # fmt: skip
     assert len(without_camera) == steps and without_camera[0].shape[1] < frames[0].shape[1]
 
 

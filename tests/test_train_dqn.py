@@ -356,6 +356,37 @@ def test_an_exported_agent_cannot_be_resumed_but_loads(compose_config, tmp_path)
         train(again, tmp_path / "resumed")
 
 
+def test_init_from_starts_a_new_run_from_an_agents_network_alone(compose_config, tiny_dqn_run, tmp_path):
+    """Fine-tuning on another task (here a longer episode limit) from an exported agent: its network, and its own
+    frame count, optimiser and epsilon schedule."""
+    source = load_checkpoint(tiny_dqn_run, "dqn")
+    agent = save_checkpoint(tmp_path / "agent.pt", {key: source[key] for key in ("kind", "loss", "config")})
+    common = [*TINY, "train.frames=64", "train.num_workers=1", "env.max_steps=60", "train.eps_init=0.5"]
+    # learning_starts beyond the run's frames: no update, so the run ends with the weights it started from
+    tuned = compose_config("train_dqn", [*common, "train.learning_starts=96", f"train.init_from={agent}"])
+    check_config(tuned, validate)
+    train(tuned, tmp_path / "tuned")
+    after = load_checkpoint(tmp_path / "tuned", "dqn")
+    assert after["frames"] == 64 and after["updates"] == 0 and not after["optimizer"]["state"]
+    assert all(torch.equal(after["loss"][key], value) for key, value in source["loss"].items())
+    train(compose_config("train_dqn", [*common, "train.learning_starts=96"]), tmp_path / "scratch")
+    scratch = load_checkpoint(tmp_path / "scratch", "dqn")
+    assert not all(torch.equal(scratch["loss"][key], value) for key, value in source["loss"].items())
+    assert after["egreedy"]["eps"] == scratch["egreedy"]["eps"] < 0.5 < source["egreedy"]["eps"]  # its own schedule
+
+
+def test_a_bad_init_from_fails_fast_naming_the_key(compose_config, tiny_dqn_run, tmp_path):
+    run = ["train.frames=64", "train.num_workers=1"]
+    with pytest.raises(ConfigError, match=r"train\.init_from: checkpoint .*missing\.pt does not exist"):
+        check_config(compose_config("train_dqn", [*TINY, *run, f"train.init_from={tmp_path / 'missing.pt'}"]), validate)
+    wider = [*TINY, *run, "model.hidden=64", f"train.init_from={tiny_dqn_run}"]
+    with pytest.raises(ConfigError, match=r"train\.init_from: checkpoint .* the saved network does not fit this model"):
+        check_config(compose_config("train_dqn", wider), validate)
+    both = [*TINY, *run, f"train.init_from={tiny_dqn_run}", f"resume={tiny_dqn_run}"]
+    with pytest.raises(ConfigError, match=r"train\.init_from .* give one of them"):
+        check_config(compose_config("train_dqn", both), validate)
+
+
 def test_corrupt_and_mismatched_checkpoints_give_clear_errors(compose_config, tmp_path):
     bad = tmp_path / "bad.pt"
     bad.write_bytes(b"not a checkpoint")

@@ -107,9 +107,16 @@ class Walker:
         return dataclasses.replace(self.person, position=position, yaw=heading - math.pi / 2)  # a person faces +y
 
     def route(self, step_m: float = 0.1) -> list[Furniture]:
-        """The person every ``step_m`` of one way there and back (both headings), to check where it walks."""
-        span = math.dist(self.a, self.b)
-        return [self.at(walked) for walked in np.arange(0.0, 2 * span, step_m)]
+        """The person at most ``step_m`` apart from ``a`` to ``b``, both ends included, facing either way: every
+        place it can stand, to check where it walks (whatever its phase)."""
+        (ax, ay), (bx, by) = self.a, self.b
+        heading = math.atan2(by - ay, bx - ax)
+        ts = np.linspace(0.0, 1.0, max(2, math.ceil(math.dist(self.a, self.b) / step_m) + 1))
+        return [
+            dataclasses.replace(self.person, position=(ax + t * (bx - ax), ay + t * (by - ay)), yaw=yaw)
+            for t in ts
+            for yaw in (heading - math.pi / 2, heading + math.pi / 2)  # there and back (a person faces +y)
+        ]
 
 
 def _along(path: np.ndarray, s: float) -> tuple[np.ndarray, np.ndarray]:

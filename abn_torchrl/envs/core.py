@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer
+from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer, Walker
 from abn_torchrl.envs.episodes import Episode, EpisodeError, EpisodeSampler, World
 from abn_torchrl.envs.geodesic import GeodesicDistance
 from abn_torchrl.envs.obstacle_memory import ObstacleMemory
@@ -263,6 +263,7 @@ class HomeNavCore:
         self.episode: Episode | None = None
         self._world = self._worlds[id(self.layouts[0])]
         self._walked = np.zeros(0)  # metres each of ``episode.walkers`` has walked
+        self._walked_trace: list[np.ndarray] = []  # ``_walked`` at the episode's start and after every step
         self._walker_footprints: Footprints | None = None
         self._pose = np.zeros(3)
         self.progress: PathProgress | None = None
@@ -327,6 +328,7 @@ class HomeNavCore:
                 continue
             self._walked[i] += walker.speed_m
             self.renderer.move_clutter(fixed + i, person)
+        self._walked_trace.append(self._walked.copy())
         self._walker_footprints = items_footprints(self.walkers, cfg.robot_height)
 
     def _new_worlds(self, rng: np.random.Generator) -> tuple[World, World]:
@@ -372,6 +374,7 @@ class HomeNavCore:
         self.renderer.load(self.episode.world.layout)
         self._world = self.episode.fixed_world  # the walkers' footprints move apart from it
         self._walked = np.zeros(len(self.episode.walkers))
+        self._walked_trace = [self._walked.copy()]
         self._walker_footprints = items_footprints(self.walkers, cfg.robot_height) if self.episode.walkers else None
         self._pose = np.array(self.episode.start, dtype=np.float64)
         self.progress = PathProgress(
@@ -473,6 +476,17 @@ class HomeNavCore:
         """The episode's home as it stands now: ``episode.world``'s layout with the walkers where they are."""
         layout, walkers = self._world.layout, self.walkers
         return dataclasses.replace(layout, clutter=layout.clutter + walkers) if walkers else layout
+
+    def layouts_so_far(self) -> list[Layout]:
+        """The home as each step of the episode found it and as the last one left it (``steps + 1`` layouts,
+        aligned with the poses of ``trajectory_poses``): ``layout_now`` with the walkers where they were then."""
+        layout, walkers = self._world.layout, self.episode.walkers if self.episode is not None else ()
+        if not walkers:
+            return [layout] * (self._steps + 1)
+        return [
+            dataclasses.replace(layout, clutter=layout.clutter + tuple(map(Walker.at, walkers, walked)))
+            for walked in self._walked_trace
+        ]
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -6,6 +6,7 @@ Each function takes arrays and writes a picture; none reaches into training stat
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 from pathlib import Path
 
 import imageio.v2 as imageio
@@ -113,9 +114,16 @@ def save_subgoal_sweep(
     plt.close(fig)
 
 
+def episode_overlay(episode) -> dict:
+    """What ``save_rollout_gif`` draws of an ``envs.episodes.Episode`` over the home: start, goal, path, sub-goals
+    and the walkers' ways."""
+    return {"start": episode.start, "goal": episode.goal, "path": episode.path, "subgoals": episode.subgoals,
+            "walks": [(walker.a, walker.b) for walker in episode.walkers]}  # fmt: skip
+
+
 def save_rollout_gif(
     filename: Path,
-    layout: Layout,
+    layouts: Sequence[Layout],
     poses: np.ndarray,
     images: np.ndarray,
     maps: np.ndarray,
@@ -125,17 +133,19 @@ def save_rollout_gif(
     fps: int = 4,
     camera: np.ndarray | None = None,
 ) -> Path:
-    """Frame by frame (paper Fig. 7): top-down trajectory so far, the input image, the attention overlay
-    (one colour scale for the whole rollout). Given ``camera`` (T, H, W, 3) uint8, it comes before the
-    input, which is then labelled as what the DQN reads (e.g. the SegNet's output in the real proxy)."""
+    """Frame by frame (paper Fig. 7): top-down trajectory so far in the home as that step found it
+    (``layouts[t]``: walkers where they were; ``episode["walks"]``, if given, their ways), the input image, the
+    attention overlay (one colour scale for the whole rollout). Given ``camera`` (T, H, W, 3) uint8, it comes
+    before the input, which is then labelled as what the DQN reads (e.g. the SegNet's output in the real proxy)."""
     vmax = float(maps.max())
     panels = 3 if camera is None else 4
     frames = []
     for t in range(len(images)):
         fig, axes = plt.subplots(1, panels, figsize=(10 if camera is None else 12.5, 3.6), dpi=80,
                                  gridspec_kw={"width_ratios": [1.3] + [1] * (panels - 1)})  # fmt: skip
-        draw_layout(axes[0], layout, start=episode["start"], goal=episode["goal"], path=episode["path"],
-                    subgoals=episode["subgoals"], trajectory=poses[: t + 1, :2])  # fmt: skip
+        draw_layout(axes[0], layouts[t], start=episode["start"], goal=episode["goal"], path=episode["path"],
+                    subgoals=episode["subgoals"], trajectory=poses[: t + 1, :2],
+                    walks=episode.get("walks"))  # fmt: skip
         axes[0].get_legend().remove()
         if camera is not None:
             axes[1].imshow(camera[t])

@@ -4,6 +4,9 @@ defaults:
   - _self_
 
 frames: 300000
+init_from: null              # a dqn checkpoint (a run's or an exported agent's) whose network weights this run starts
+                             # from: fine-tuning on this config's task, with a fresh optimiser, epsilon schedule, replay
+                             # buffer and frame count; the network must be this config's (model.*, env input and size)
 max_minutes: null            # stop (evaluate, checkpoint) once training has run this long, whatever train.frames says
 num_workers: 2               # collector workers (one SAPIEN scene each); 1 with multisync = in-process Collector
 collector: multiasync        # multiasync (workers collect while the learner updates) | multisync (processes on this machine) | ray (torchrl's RayCollector, docs/scale.md)

@@ -12,13 +12,13 @@ import pytest
 from omegaconf import OmegaConf
 
 from abn_torchrl.envs import baseline_policy, make_env
-from abn_torchrl.envs.clutter import ClutterConfig, densify
+from abn_torchrl.envs.clutter import ClutterConfig, Walker, densify
 from abn_torchrl.envs.core import FORWARD, TURN_LEFT, TURN_RIGHT, HomeNavConfig, HomeNavCore
 from abn_torchrl.envs.evaluation import run_trial
 from abn_torchrl.envs.follower import true_map_path
 from abn_torchrl.evaluate import column_env, evaluation_config
 from abn_torchrl.scene.geometry import rects_overlap
-from abn_torchrl.scene.layout import items_footprints
+from abn_torchrl.scene.layout import Furniture, items_footprints
 
 ROOT = Path(__file__).resolve().parents[2]
 HOMES = ("living_room", "living_dining", "bedroom_corridor")
@@ -62,6 +62,20 @@ def test_a_walker_crosses_the_planned_path_clear_of_what_stands_and_of_start_and
             assert (items_footprints((pose,), 1.0).clearance(ends) >= 1.0).all(), seed
 
 
+@pytest.mark.parametrize("phase_m", [0.0, 0.37, 1.95])
+def test_a_walkers_route_holds_both_ends_and_every_place_it_walks_through(phase_m):
+    person = Furniture("person", (0.0, 0.0), 0.0, (0.5, 0.3, 1.7))
+    walker = Walker(person, (1.0, 1.0), (1.73, 1.0), phase_m, 0.1)  # a span that is no multiple of the step
+    route = walker.route(step_m=0.1)
+    places = np.array([pose.position for pose in route])
+    assert np.allclose(places[0], walker.a) and np.allclose(places[-1], walker.b)
+    assert np.linalg.norm(np.diff(places[::2], axis=0), axis=1).max() <= 0.1 + 1e-9
+    for walked in np.linspace(0.0, 2 * 0.73, 41):  # there and back: each pose lies between two route poses
+        pose = walker.at(float(walked))
+        facing = [p for p in route if math.isclose(math.cos(p.yaw - pose.yaw), 1.0, abs_tol=1e-9)]
+        assert min(math.dist(p.position, pose.position) for p in facing) <= 0.05 + 1e-9
+
+
 def test_without_walkers_the_held_out_episodes_are_those_of_the_reference_table():
     """The blind follower's trials in Table I (``outputs/reference/navigation_clutter/``) are those from before walkers
     existed (its 150 trials there equal the 2026-12-17 table's in every field): its first seen trials repeat step for
@@ -100,6 +114,20 @@ def test_a_walker_walks_there_and_back_and_the_camera_sees_it_where_it_is(walkin
         )
     assert min(view.sum() for view in views) > 0  # in view all the way
     assert all(not np.array_equal(a, b) for a, b in zip(views, views[1:], strict=False))  # and seen moving
+
+
+def test_the_homes_so_far_hold_the_walker_where_each_step_found_it(walking):
+    walking.seed(1)
+    walking.reset()
+    trail = []
+    for _ in range(6):
+        trail.append(walking.walkers[0])
+        walking.step(TURN_LEFT)
+    trail.append(walking.walkers[0])
+    homes = walking.layouts_so_far()
+    assert len(homes) == 7 and homes[-1] == walking.layout_now
+    assert [home.clutter[-1] for home in homes] == trail and len({item.position for item in trail}) == 7
+    assert all(home.clutter[:-1] == walking.episode.fixed_world.layout.clutter for home in homes)
 
 
 def test_the_same_episode_again_draws_its_walker_where_it_starts(walking):
