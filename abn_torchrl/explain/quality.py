@@ -52,6 +52,7 @@ REFERENCE = "attention"
 TARGET_BASELINES = ("visual_backprop", "random")
 NEAREST_OBSTACLE = "nearest_obstacle"  # the ground truth's image prior (semantic and depth input)
 GROUND_TRUTH_BASELINES = ("random", "edges", NEAREST_OBSTACLE, "visual_backprop", "grad_cam")
+GROUND_TRUTH_SCORES = ("pointing", "deletion_to_counterfactual")  # summarised across runs
 GROUND_TRUTH_SEED_OFFSET = 200_000  # the decisive states' episodes: after the study's states, before the sanity check's
 CHUNK = 64
 # causal curves: name -> (direction, substrate). "deletion" (to zeros) and "insertion" (from a blur) are
@@ -381,18 +382,16 @@ def per_run_statistics(per_run: dict[str, dict], episodes: dict[str, np.ndarray]
     by_run = {name: score_intervals({m: {mode: r[m][mode]["auc"] for mode in modes} for m in e.methods}, None,
                                     episodes[name], e.bootstrap)
               for name, r in per_run.items()}  # fmt: skip
-    spread = {}
-    for method in e.methods:
-        spread[method] = {}
-        for mode in modes:
-            spread[method][mode] = {}
-            for score in SCORES:
-                means = np.array([by_run[name][method][mode][score]["mean"] for name in per_run])
-                spread[method][mode][score] = {
-                    "mean_of_runs": float(means.mean()), "std": float(means.std(ddof=1)) if len(means) > 1 else 0.0,
-                    "min": float(means.min()), "max": float(means.max()), "runs": len(means),
-                }  # fmt: skip
+    spread = {method: {mode: {score: run_spread([by_run[name][method][mode][score]["mean"] for name in per_run])
+                              for score in SCORES} for mode in modes} for method in e.methods}  # fmt: skip
     return by_run, spread
+
+
+def run_spread(means) -> dict:
+    """The spread of one score's run means: their mean, standard deviation (0 for one run), min and max."""
+    means = np.asarray(means, dtype=float)
+    return {"mean_of_runs": float(means.mean()), "std": float(means.std(ddof=1)) if len(means) > 1 else 0.0,
+            "min": float(means.min()), "max": float(means.max()), "runs": len(means)}  # fmt: skip
 
 
 def target_check(intervals: dict, input_type: str) -> dict:
@@ -482,6 +481,22 @@ def auc_table(intervals: dict, paired: dict, by_run: dict, spread: dict, seconds
     return "\n".join(lines) + "\n"
 
 
+def ground_truth_across_runs(ground_truth: dict) -> dict:
+    """Over the runs with decisive rows, per method scored in all of them: the spread of the run means of pointing and
+    deletion to the counterfactual (:func:`run_spread`), and per baseline in how many runs attention beats it with the
+    intervals apart (``ground_truth_target``): the seed-to-seed view of one recipe's explanations."""
+    scored = [r for r in ground_truth.values() if r["methods"]]
+    if not scored:
+        return {"runs": 0, "methods": {}, "target_runs": {}}
+    methods = [m for m in scored[0]["methods"] if all(m in r["methods"] for r in scored)]
+    spread = {m: {score: run_spread([r["methods"][m][score]["mean"] for r in scored]) for score in GROUND_TRUTH_SCORES}
+              for m in methods}  # fmt: skip
+    target_runs = {baseline: {test: sum(bool(r["target"][baseline][test]) for r in scored)
+                              for test in ("pointing_higher", "deletion_lower")}
+                   for baseline in scored[0]["target"] if all(baseline in r["target"] for r in scored)}  # fmt: skip
+    return {"runs": len(scored), "methods": spread, "target_runs": target_runs}
+
+
 def ground_truth_table(ground_truth: dict) -> str:
     def cell(x: dict, digits: int = 3) -> str:
         return f"{x['mean']:.{digits}f} [{x['low']:.{digits}f}, {x['high']:.{digits}f}]"
@@ -527,6 +542,21 @@ def ground_truth_table(ground_truth: dict) -> str:
             lines.append(f"| {method} | {cell(m['pointing'])} | {cell(m['mass_ratio'], 2)} | "
                          f"{cell(m['obstacle_ratio'], 2)} | {cell(m['deletion_to_counterfactual'])} | "
                          f"{shares(m['class_mass'])} | " + " | ".join(extra) + " |")  # fmt: skip
+        lines.append("")
+    across = ground_truth_across_runs(ground_truth)
+    if across["runs"] > 1:
+        n = across["runs"]
+        lines += [f"### Across the {n} runs: mean of the run means (std) [min, max]", "",
+                  "| method | pointing | deletion to counterfactual |", "|---|---|---|"]  # fmt: skip
+        for method, m in across["methods"].items():
+            lines.append(f"| {method} | " + " | ".join(
+                f"{x['mean_of_runs']:.3f} ({x['std']:.3f}) [{x['min']:.3f}, {x['max']:.3f}]"
+                for x in (m["pointing"], m["deletion_to_counterfactual"])) + " |")  # fmt: skip
+        lines += ["", f"Runs (of {n}) in which attention points more often than the baseline, and deletes toward the "
+                  "counterfactual faster, with the 95 % intervals apart:", "",
+                  "| baseline | pointing higher | deletion lower |", "|---|---:|---:|"]  # fmt: skip
+        for baseline, wins in across["target_runs"].items():
+            lines.append(f"| {baseline} | {wins['pointing_higher']} | {wins['deletion_lower']} |")
         lines.append("")
     return "\n".join(lines) + "\n"
 
@@ -615,6 +645,7 @@ def explain(cfg: ExplainJob, run_dir: Path) -> dict:
         "runs": meta, "scores": SCORES, "auc": intervals, "paired_with_attention": paired,
         "auc_per_run": by_run, "auc_across_runs": spread,
         "target": target_check(intervals, meta[next(iter(meta))]["input"]), "ground_truth": ground_truth,
+        "ground_truth_across_runs": ground_truth_across_runs(ground_truth),
         "paper_figures": figures, "sanity": sanity, "seconds_per_map": seconds,
         "mean_curves": {m: {mode: np.mean([r[m][mode]["mean_curve"] for r in per_run.values()], 0).tolist()
                             for mode in modes} for m in e.methods},

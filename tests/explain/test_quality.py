@@ -12,7 +12,16 @@ import torch
 from abn_torchrl.app import check_config
 from abn_torchrl.config import ConfigError
 from abn_torchrl.explain.__main__ import validate
-from abn_torchrl.explain.quality import CURVES, SCORES, ExplainJob, curve_substrates, explain, faithfulness_of_run
+from abn_torchrl.explain.quality import (
+    CURVES,
+    SCORES,
+    ExplainJob,
+    curve_substrates,
+    explain,
+    faithfulness_of_run,
+    ground_truth_across_runs,
+    ground_truth_table,
+)
 from abn_torchrl.explain.saliency import METHODS
 from abn_torchrl.transforms.segmentation import class_image
 
@@ -99,8 +108,11 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
                 assert 0 <= scores["deletion_to_counterfactual"]["mean"] <= 1
                 assert ("paired_with_attention" in scores) == (method != "attention")
             assert (tmp_path / run / "decisive_examples.png").stat().st_size > 0
+    scored = [run for run in ("a", "b") if saved["ground_truth"][run]["methods"]]
+    assert saved["ground_truth_across_runs"]["runs"] == len(scored)
     table = (tmp_path / "auc.md").read_text()
     assert "Ground truth: decisive clutter items" in table and "Deletion by substrate" in table
+    assert ("### Across the 2 runs" in table) == (len(scored) == 2)
     assert "The paper's figures as numbers" in table and "0 -> +pi/4" in table
     assert set(saved["paper_figures"]["a"]["fig5"]) == {"+pi/4", "-pi/4"}
     assert sum(row["count"] for row in saved["paper_figures"]["a"]["fig4"].values()) == 40
@@ -118,6 +130,35 @@ def test_report_has_every_method_interval_test_and_figure(compose_config, tiny_d
     ):
         image = imageio.imread(tmp_path / png)
         assert image.shape[0] > 100 and np.std(image) > 0
+
+
+def test_the_ground_truth_across_runs_spreads_the_run_means_and_counts_the_runs_attention_wins():
+    def run(attention: float, random: float, wins: bool) -> dict:
+        score = {name: {"pointing": {"mean": value, "low": value, "high": value},
+                        "deletion_to_counterfactual": {"mean": 1 - value, "low": 1 - value, "high": 1 - value}}
+                 for name, value in (("attention", attention), ("random", random))}  # fmt: skip
+        return {"counts": {"rows": 10, "episodes": 4, "decisive": 10, "with_clutter_in_view": 20, "visited": 40,
+                           "decisive_share": 0.5},
+                "methods": {name: m | {"mass_ratio": m["pointing"], "obstacle_ratio": m["pointing"],
+                                       "class_mass": {"floor": 1.0, "wall": 0.0, "furniture": 0.0}}
+                            for name, m in score.items()},
+                "target": {"random": {"pointing_higher": wins, "deletion_lower": True}}}  # fmt: skip
+
+    empty = {"counts": {"rows": 0, "episodes": 0, "decisive": 0, "with_clutter_in_view": 3, "visited": 40,
+                        "decisive_share": 0.0}, "methods": {}, "target": {}}  # fmt: skip
+    truth = {"x": run(0.2, 0.1, True), "y": run(0.4, 0.1, False), "blind": empty}
+    across = ground_truth_across_runs(truth)
+    assert across["runs"] == 2  # the run without decisive rows takes no part
+    pointing = across["methods"]["attention"]["pointing"]
+    assert pointing["mean_of_runs"] == pytest.approx(0.3)
+    assert pointing["std"] == pytest.approx(np.std([0.2, 0.4], ddof=1))
+    assert (pointing["min"], pointing["max"]) == (0.2, 0.4)
+    assert across["methods"]["random"]["deletion_to_counterfactual"]["mean_of_runs"] == pytest.approx(0.9)
+    assert across["target_runs"] == {"random": {"pointing_higher": 1, "deletion_lower": 2}}
+    table = ground_truth_table(truth)
+    assert "### Across the 2 runs" in table and "| attention | 0.300 (0.141) [0.200, 0.400] | 0.700 (0.141)" in table
+    assert "| random | 1 | 2 |" in table
+    assert "Across the" not in ground_truth_table({"x": truth["x"], "blind": empty})
 
 
 class RegionDQN(torch.nn.Module):

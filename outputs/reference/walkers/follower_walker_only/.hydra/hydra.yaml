@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/runs/walkers_follower
+    dir: /work/runs/eval_follower_walker_only
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/runs/walkers_follower
+    - hydra.run.dir=/work/runs/eval_follower_walker_only
     - hydra.mode=RUN
     task:
     - checkpoint=[]
@@ -147,7 +147,7 @@ hydra:
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/runs/walkers_follower
+    output_dir: /work/runs/eval_follower_walker_only
     choices:
       homes: default
       real_proxy: default

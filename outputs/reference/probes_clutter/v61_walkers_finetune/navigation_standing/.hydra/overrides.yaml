@@ -1,0 +1,4 @@
+- checkpoint=[/work/runs/ft_walkers/checkpoints/best.pt]
+- baselines=[]
+- trials=50
+- columns=[seen,unseen]

@@ -1,0 +1,5 @@
+- checkpoint=[/work/runs/ft_walkers/checkpoints/best.pt,checkpoints/dqn_semantic.pt]
+- baselines=[follower]
+- env.clutter.walkers=1
+- trials=50
+- columns=[seen,unseen]

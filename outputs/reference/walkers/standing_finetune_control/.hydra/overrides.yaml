@@ -1,0 +1,5 @@
+- checkpoint=[/work/runs/ft_standing/checkpoints/best.pt]
+- baselines=[]
+- env.clutter.walkers=1
+- trials=50
+- columns=[seen,unseen]

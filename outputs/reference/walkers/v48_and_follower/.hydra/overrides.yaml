@@ -1,5 +1,0 @@
-- checkpoint=[outputs/reference/probes_clutter/v48_collision_margin/dqn_semantic_memory_margin.pt]
-- baselines=[follower]
-- env.clutter.walkers=1
-- trials=50
-- columns=[seen,unseen]
