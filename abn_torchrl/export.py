@@ -45,7 +45,8 @@ def describe_training(state: dict) -> list[str]:
                   "above are this run's alone"]  # fmt: skip
     env = state["config"].get("env", {})
     if env.get("clutter", {}).get("walkers"):
-        lines += [f"- {env['clutter']['walkers']} walking person(s) crossed the planned path (`env.clutter.walkers`)"]
+        lines += [f"- walkers crossing the planned path in every training episode: {env['clutter']['walkers']} "
+                  "(`env.clutter.walkers`)"]  # fmt: skip
     if env.get("collision_margin"):
         lines += [f"- training crashes {100 * env['collision_margin']:g} cm before contact (`env.collision_margin`; "
                   "evaluated at the true radius)"]  # fmt: skip

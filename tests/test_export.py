@@ -120,5 +120,5 @@ def test_the_card_names_a_fine_tuned_agents_start_and_its_walkers():
     assert describe_training(state)[1:3] == [
         "- fine-tuned: started from the network of `checkpoints/dqn_semantic.pt` (`train.init_from`); the frames above "
         "are this run's alone",
-        "- 1 walking person(s) crossed the planned path (`env.clutter.walkers`)",
+        "- walkers crossing the planned path in every training episode: 1 (`env.clutter.walkers`)",
     ]
