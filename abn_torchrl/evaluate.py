@@ -169,6 +169,7 @@ def evaluate_policy(
     result = {
         "agent": agent, "input": env_cfg.input, "column": column, "appearance": env_cfg.appearance, "epsilon": epsilon,
         "layouts": list(env_cfg.layout), "segnet": str(segnet_path) if segnet is not None else None,
+        "walkers": env_dict.get("clutter", {}).get("walkers", 0),  # the task: persons walking across the path
         **summarize(results),
         "per_layout": {name: summarize([t for t in results if t["layout"] == name]) for name in layouts},
         "trials_detail": [{k: v for k, v in t.items() if k != "trajectory"} for t in results],

@@ -95,6 +95,8 @@ def evaluation_lines(evaluation: list[dict], baseline: bool = False) -> list[str
     for row in evaluation:
         where = f"{row['column']} homes ({', '.join(row['layouts'])})" if "column" in row else "evaluation"
         where = f"baseline `{row['agent']}`, {where}" if baseline else where
+        walkers = row.get("walkers", 0)  # rows written before the key: none
+        where += f", {walkers} {'walker' if walkers == 1 else 'walkers'} crossing the path" if walkers else ""
         clutter = f" ({row['clutter_collisions']} with clutter)" if "clutter_collisions" in row else ""
         reliance = row.get("camera_reliance")
         relies = (f", camera reliance {reliance['share']:.2f} ({reliance['changed']} of {reliance['states']} states)"

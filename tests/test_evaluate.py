@@ -102,6 +102,13 @@ def test_camera_reliance_is_zero_for_a_policy_that_never_looks(tmp_path):
     assert reliance["states"] > 0 and reliance["changed"] == 0  # its action never depends on the picture
 
 
+def test_a_row_names_the_walkers_of_its_task(tmp_path):
+    env = OmegaConf.merge(configured("checkpoint=x").env, {"layout": ["living_room"], "image_size": 16})
+    assert evaluate_baseline("follower", env, "seen", 1, 2000000, 0, tmp_path, HOMES)["walkers"] == 0
+    walking = OmegaConf.merge(env, {"clutter": {"walkers": 1}})
+    assert evaluate_baseline("follower", walking, "seen", 1, 2000000, 0, tmp_path, HOMES)["walkers"] == 1
+
+
 def test_the_replanner_row_reaches_the_goals_the_follower_hits_and_is_labelled_as_reading_the_camera(tmp_path):
     env = OmegaConf.merge(configured("checkpoint=x").env, {"layout": ["living_room"], "image_size": 16})
     replanner = evaluate_baseline("replanner", env, "seen", 2, 2000000, 0, tmp_path, HOMES)

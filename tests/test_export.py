@@ -9,7 +9,7 @@ import pytest
 
 from abn_torchrl.agents import load_branch, load_dqn_network
 from abn_torchrl.checkpoint import load_checkpoint, save_checkpoint
-from abn_torchrl.export import describe_inputs, describe_training, main
+from abn_torchrl.export import describe_inputs, describe_training, evaluation_lines, main
 
 
 def row(checkpoint: str | None, column: str, successes: int, agent: str = "dqn", input: str = "semantic") -> dict:
@@ -122,3 +122,12 @@ def test_the_card_names_a_fine_tuned_agents_start_and_its_walkers():
         "are this run's alone",
         "- walkers crossing the planned path in every training episode: 1 (`env.clutter.walkers`)",
     ]
+
+
+def test_a_card_line_says_when_its_trials_had_walkers():
+    row = {"column": "seen", "layouts": ["living_room"], "trials": 2, "successes": 1, "mean_final_distance_m": 1.0,
+           "collisions": 1, "spl": 0.25}  # fmt: skip
+    assert evaluation_lines([row])[0].startswith("- seen homes (living_room), 2 held-out trials")
+    assert evaluation_lines([row | {"walkers": 1}])[0].startswith(
+        "- seen homes (living_room), 1 walker crossing the path, 2 held-out trials"
+    )
