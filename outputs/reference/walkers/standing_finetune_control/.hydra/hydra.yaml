@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/runs/eval_fts_walkers
+    dir: /work/runs/re_ft_standing_walkers
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/runs/eval_fts_walkers
+    - hydra.run.dir=/work/runs/re_ft_standing_walkers
     - hydra.mode=RUN
     task:
     - checkpoint=[/work/runs/ft_standing/checkpoints/best.pt]
@@ -146,7 +146,7 @@ hydra:
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/runs/eval_fts_walkers
+    output_dir: /work/runs/re_ft_standing_walkers
     choices:
       homes: default
       real_proxy: default

@@ -1,6 +1,6 @@
 hydra:
   run:
-    dir: /work/runs/eval_ftw_standing
+    dir: /work/runs/re_ft_walkers_standing
   sweep:
     dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S}
     subdir: ${hydra.job.num}
@@ -110,7 +110,7 @@ hydra:
   output_subdir: .hydra
   overrides:
     hydra:
-    - hydra.run.dir=/work/runs/eval_ftw_standing
+    - hydra.run.dir=/work/runs/re_ft_walkers_standing
     - hydra.mode=RUN
     task:
     - checkpoint=[/work/runs/ft_walkers/checkpoints/best.pt]
@@ -145,7 +145,7 @@ hydra:
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/runs/eval_ftw_standing
+    output_dir: /work/runs/re_ft_walkers_standing
     choices:
       homes: default
       real_proxy: default
