@@ -162,7 +162,7 @@ def evaluate_policy(
                     nav.core.layout_now, robot_height=nav.config.robot_height, start=episode.start,
                     goal=episode.goal, path=episode.path, subgoals=episode.subgoals,
                     trajectory=np.asarray(trial["trajectory"])[:, :2], robot_radius=nav.config.robot_radius,
-                    walks=[(walker.a, walker.b) for walker in episode.walkers],
+                    walks=episode.walks,
                 )  # fmt: skip
     env.close()
     layouts = sorted({t["layout"] for t in results})

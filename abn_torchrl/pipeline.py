@@ -133,7 +133,7 @@ def tour(cfg: DictConfig, run_dir: Path) -> dict:
             subgoals=episode.subgoals,
             trajectory=poses[:, :2],
             robot_radius=env_config.robot_radius,
-            walks=[(walker.a, walker.b) for walker in episode.walkers],
+            walks=episode.walks,
         )
         if real is None:
             real = HomeRenderer(env.config.camera, get_appearance("real"))

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer, Walker
+from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer
 from abn_torchrl.envs.episodes import Episode, EpisodeError, EpisodeSampler, World
 from abn_torchrl.envs.geodesic import GeodesicDistance
 from abn_torchrl.envs.obstacle_memory import ObstacleMemory
@@ -468,25 +468,27 @@ class HomeNavCore:
     @property
     def walkers(self) -> tuple[Furniture, ...]:
         """The walkers (``episode.walkers``) where they are now."""
+        return self._walkers_after(self._walked)
+
+    def _walkers_after(self, walked: np.ndarray) -> tuple[Furniture, ...]:
         walkers = self.episode.walkers if self.episode is not None else ()
-        return tuple(walker.at(walked) for walker, walked in zip(walkers, self._walked, strict=True))
+        return tuple(walker.at(metres) for walker, metres in zip(walkers, walked, strict=True))
+
+    def _home_with(self, walkers: tuple[Furniture, ...]) -> Layout:
+        layout = self._world.layout
+        return dataclasses.replace(layout, clutter=layout.clutter + walkers) if walkers else layout
 
     @property
     def layout_now(self) -> Layout:
         """The episode's home as it stands now: ``episode.world``'s layout with the walkers where they are."""
-        layout, walkers = self._world.layout, self.walkers
-        return dataclasses.replace(layout, clutter=layout.clutter + walkers) if walkers else layout
+        return self._home_with(self.walkers)
 
     def layouts_so_far(self) -> list[Layout]:
         """The home as each step of the episode found it and as the last one left it (``steps + 1`` layouts,
         aligned with the poses of ``trajectory_poses``): ``layout_now`` with the walkers where they were then."""
-        layout, walkers = self._world.layout, self.episode.walkers if self.episode is not None else ()
-        if not walkers:
-            return [layout] * (self._steps + 1)
-        return [
-            dataclasses.replace(layout, clutter=layout.clutter + tuple(map(Walker.at, walkers, walked)))
-            for walked in self._walked_trace
-        ]
+        if self.episode is None or not self.episode.walkers:
+            return [self._world.layout] * (self._steps + 1)
+        return [self._home_with(self._walkers_after(walked)) for walked in self._walked_trace]
 
     @property
     def pose(self) -> tuple[float, float, float]:

@@ -75,6 +75,11 @@ class Episode:
             return self.world
         return self.home.with_clutter(self.world.layout.clutter[: -len(self.walkers)])
 
+    @property
+    def walks(self) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+        """The walkers' ways (a, b), as the top-down maps draw them."""
+        return [(walker.a, walker.b) for walker in self.walkers]
+
 
 @dataclass(frozen=True)
 class EpisodeSampler:

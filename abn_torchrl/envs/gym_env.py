@@ -121,7 +121,7 @@ class HomeNavGymEnv(gym.Env):
             subgoals=episode.subgoals,
             trajectory=np.array(self._trajectory),
             robot_radius=cfg.robot_radius,
-            walks=[(walker.a, walker.b) for walker in episode.walkers],
+            walks=episode.walks,
         )
         x, y, yaw = self.core.pose
         ax.add_patch(Circle((x, y), cfg.robot_radius, fill=False, color="#1b9e3e", lw=1.5, zorder=7))

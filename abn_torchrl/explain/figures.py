@@ -118,7 +118,7 @@ def episode_overlay(episode) -> dict:
     """What ``save_rollout_gif`` draws of an ``envs.episodes.Episode`` over the home: start, goal, path, sub-goals
     and the walkers' ways."""
     return {"start": episode.start, "goal": episode.goal, "path": episode.path, "subgoals": episode.subgoals,
-            "walks": [(walker.a, walker.b) for walker in episode.walkers]}  # fmt: skip
+            "walks": episode.walks}  # fmt: skip
 
 
 def save_rollout_gif(
