@@ -88,7 +88,7 @@ def train_branch(dqn: NavQNetwork, train: TensorDictBase, val: TensorDictBase, d
     branch (eval mode) and the per-epoch history, each epoch also logged to ``logger`` if given."""
     torch.manual_seed(seed)
     branch = AttentionBranch(dqn.feature_channels, n_actions=3, hidden=tuple(d.hidden))
-    loss = AttentionBranchLoss(branch)
+    loss = AttentionBranchLoss(branch, d.temperature)
     optimizer = torch.optim.SGD(loss.parameters(), lr=d.lr, momentum=d.momentum, weight_decay=d.weight_decay)
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimizer, milestones=list(d.milestones), gamma=0.1)
     history = []

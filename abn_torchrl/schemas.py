@@ -299,6 +299,7 @@ class DistillConfig:
     lr: float = MISSING
     momentum: float = MISSING
     weight_decay: float = MISSING
+    temperature: float = MISSING
     batch_size: int = MISSING
     hidden: list[int] = MISSING
     map_variant: str = MISSING
@@ -311,8 +312,9 @@ class DistillConfig:
         for width in self.hidden:
             require_positive_int(width, "distill.hidden")
         _above_zero(self, "distill", "lr momentum")
-        if self.weight_decay < 0:
-            raise ValueError(f"distill.weight_decay must be non-negative, got {self.weight_decay!r}")
+        for name in ("weight_decay", "temperature"):
+            if getattr(self, name) < 0:
+                raise ValueError(f"distill.{name} must be non-negative, got {getattr(self, name)!r}")
         _milestones(self.milestones, self.epochs, "distill.milestones", "distill.epochs")
         if not 0 < self.val_fraction < 1:
             raise ValueError(f"distill.val_fraction must be in (0, 1), got {self.val_fraction}")

@@ -6,7 +6,8 @@ Collects the distillation states once (``distillation.collect_dataset``, the dis
 states, epsilon 0.05, split by episode), then trains each branch variant with the distill schedule
 scaled to ``--epochs`` and prints train and held-out top-1 agreement with the DQN. A variant is the
 comma-separated widths of the 3x3 layers; ``xy:`` adds two coordinate channels; ``half:`` trains on
-the first half of the training episodes. docs/attention.md quotes its results.
+the first half of the training episodes; ``t<T>:`` trains on softmax(Q / T) instead of the argmax
+(``AttentionBranchLoss(temperature=T)``). docs/attention.md quotes its results.
 """
 
 from __future__ import annotations
@@ -42,8 +43,8 @@ def agreement(branch: nn.Module, data) -> float:
     return float((logits.argmax(-1) == data["action_value"].argmax(-1)).float().mean())
 
 
-def fit(branch: nn.Module, train, epochs: int) -> nn.Module:
-    loss = AttentionBranchLoss(branch)
+def fit(branch: nn.Module, train, epochs: int, temperature: float = 0.0) -> nn.Module:
+    loss = AttentionBranchLoss(branch, temperature)
     optimizer = torch.optim.SGD(loss.parameters(), lr=0.1, momentum=0.9, weight_decay=1e-4)
     schedule = torch.optim.lr_scheduler.MultiStepLR(optimizer, [epochs // 2, 3 * epochs // 4], gamma=0.1)
     for _ in range(epochs):
@@ -81,7 +82,7 @@ def main() -> None:
         if kind == "half":
             episodes = train["collector", "traj_ids"].unique()
             subset = train[torch.isin(train["collector", "traj_ids"], episodes[: len(episodes) // 2])]
-        fit(branch, subset, args.epochs)
+        fit(branch, subset, args.epochs, float(kind[1:]) if kind.startswith("t") else 0.0)
         print(f"| `{variant}` | {agreement(branch, subset):.3f} | {agreement(branch, val):.3f} |", flush=True)
 
 

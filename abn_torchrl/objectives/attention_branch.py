@@ -15,13 +15,16 @@ from abn_torchrl.modules.attention_branch import AttentionBranch
 
 class AttentionBranchLoss(LossModule):
     """Cross-entropy between the attention branch's output and the one-hot argmax of the frozen
-    DQN's Q-values (the paper's L_ab).
+    DQN's Q-values (the paper's L_ab), or with a ``temperature`` the KL divergence from
+    softmax(Q / temperature) to it (policy distillation, Rusu et al. 2016).
 
     The loss reads the frozen DQN's feature map (``dqn_features``) and Q-values (``action_value``)
     from the tensordict, where the dataset stores them; the DQN itself is no part of the loss.
 
     Args:
         branch: the attention branch to train.
+        temperature: 0 (the paper's): the one-hot argmax is the label; > 0: the label is
+            softmax(Q / temperature), which keeps how close the DQN's other actions came.
 
     Examples:
         >>> dqn = NavQNetwork(in_channels=3)
@@ -51,9 +54,12 @@ class AttentionBranchLoss(LossModule):
     default_keys = _AcceptedKeys
     out_keys = ["loss_attention", "agreement", "entropy"]
 
-    def __init__(self, branch: AttentionBranch) -> None:
+    def __init__(self, branch: AttentionBranch, temperature: float = 0.0) -> None:
+        if temperature < 0:
+            raise ValueError(f"temperature must be non-negative (0: the argmax label), got {temperature!r}")
         super().__init__()
         self.branch = branch
+        self.temperature = temperature
         self._in_keys = None
 
     def _set_in_keys(self) -> None:
@@ -69,9 +75,15 @@ class AttentionBranchLoss(LossModule):
     def forward(self, tensordict: TensorDictBase) -> TensorDictBase:
         """Returns ``loss_attention`` plus detached ``agreement`` (share of states where the branch's
         argmax is the DQN's) and ``entropy`` (mean entropy of the branch's action distribution)."""
-        label = tensordict[self.tensor_keys.action_value].argmax(-1)
+        q_values = tensordict[self.tensor_keys.action_value]
+        label = q_values.argmax(-1)
         logits, _ = self.branch(tensordict[self.tensor_keys.features])
-        loss = F.cross_entropy(logits.reshape(-1, logits.shape[-1]), label.reshape(-1))
+        logits_flat = logits.reshape(-1, logits.shape[-1])
+        if self.temperature > 0:
+            target = (q_values / self.temperature).reshape(logits_flat.shape).log_softmax(-1)
+            loss = F.kl_div(logits_flat.log_softmax(-1), target, log_target=True, reduction="batchmean")
+        else:
+            loss = F.cross_entropy(logits_flat, label.reshape(-1))
         log_probs = logits.detach().log_softmax(-1)
         return TensorDict(
             {

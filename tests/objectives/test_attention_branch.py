@@ -93,3 +93,22 @@ def test_training_raises_agreement_well_above_chance():
             optimizer.step()
     branch.eval()
     assert loss(val)["agreement"].item() >= min(0.95, chance + 0.15)
+
+
+def test_temperature_labels_are_the_softened_q_values():
+    dqn, branch = make_parts()
+    data = batch(dqn, 32)
+    logits = branch(data["dqn_features"])[0].detach()
+    paper = AttentionBranchLoss(branch)(data)["loss_attention"].item()
+    # a temperature far below the Q-value gaps: softmax(Q / T) is the one-hot argmax, and the KL is the cross-entropy
+    assert AttentionBranchLoss(branch, temperature=1e-6)(data)["loss_attention"].item() == pytest.approx(paper, rel=1e-4)
+    target = (data["action_value"] / 2.0).softmax(-1)
+    kl = (target * (target.log() - logits.log_softmax(-1))).sum(-1).mean().item()
+    soft = AttentionBranchLoss(branch, temperature=2.0)(data)
+    assert soft["loss_attention"].item() == pytest.approx(kl, rel=1e-4) and abs(kl - paper) > 1e-3
+    assert soft["agreement"] == AttentionBranchLoss(branch)(data)["agreement"]  # agreement stays top-1 with the argmax
+
+
+def test_negative_temperature_is_an_error():
+    with pytest.raises(ValueError, match="temperature must be non-negative"):
+        AttentionBranchLoss(make_parts()[1], temperature=-0.1)
