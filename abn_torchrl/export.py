@@ -75,7 +75,10 @@ def describe_training(state: dict) -> list[str]:
                   f"{labels['margin']:g} x {labels['weight']:g}{anneal} (`train.teacher_labels`)"]  # fmt: skip
     if not train.get("td_weight", 1.0):
         lines += ["- no TD loss (`train.td_weight=0`): the teacher's labels alone trained it (pure DAgger)"]
-    recurrent = state["config"].get("model", {}).get("recurrent_hidden", 0)
+    model = state["config"].get("model", {})
+    if model.get("dueling"):
+        lines += ["- dueling head: Q = V + A - mean(A) from value and advantage streams (`model.dueling`)"]
+    recurrent = model.get("recurrent_hidden", 0)
     if recurrent:
         lines += [f"- recurrent: a GRU of {recurrent} units (`model.recurrent_hidden`), trained on replayed sequences "
                   f"of {train['sequence_length']} steps from their stored hidden state, the first "

@@ -113,6 +113,15 @@ def test_the_card_names_the_training_env_s_collision_margin_failure_replay_and_p
     ]
 
 
+def test_the_card_names_the_dueling_head_and_drqs_shifts():
+    train = {"num_workers": 2, "image_shift": 3}
+    state = {"frames": 100, "updates": 3, "wall_time_s": 90.0, "config": {"train": train, "model": {"dueling": True}}}
+    assert describe_training(state)[1:3] == [
+        "- dueling head: Q = V + A - mean(A) from value and advantage streams (`model.dueling`)",
+        "- DrQ: replayed images shifted by up to 3 px (`train.image_shift`)",
+    ]
+
+
 def test_the_card_names_a_fine_tuned_agents_start_and_its_walkers():
     train = {"num_workers": 2, "init_from": "checkpoints/dqn_semantic.pt"}
     env = {"clutter": {"walkers": 1}}
