@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v63_dueling/checkpoints/best.pt
+- trials=50
+- baselines=[]
