@@ -70,7 +70,8 @@ def test_a_dqn_trained_with_a_collision_margin_is_distilled_at_its_true_radius(
 
 
 BAD = [("distill.lr=0", "distill.lr"), ("distill.map_variant=max", "map_variant"),
-       ("distill.val_fraction=1.5", "distill.val_fraction"), ("distill.temperature=-1", "distill.temperature")]  # fmt: skip
+       ("distill.val_fraction=1.5", "distill.val_fraction"),
+       ("distill.temperature=-1", "distill.temperature")]  # fmt: skip
 
 
 @pytest.mark.parametrize(("override", "key"), BAD)

@@ -101,7 +101,8 @@ def test_temperature_labels_are_the_softened_q_values():
     logits = branch(data["dqn_features"])[0].detach()
     paper = AttentionBranchLoss(branch)(data)["loss_attention"].item()
     # a temperature far below the Q-value gaps: softmax(Q / T) is the one-hot argmax, and the KL is the cross-entropy
-    assert AttentionBranchLoss(branch, temperature=1e-6)(data)["loss_attention"].item() == pytest.approx(paper, rel=1e-4)
+    cold = AttentionBranchLoss(branch, temperature=1e-6)(data)["loss_attention"].item()
+    assert cold == pytest.approx(paper, rel=1e-4)
     target = (data["action_value"] / 2.0).softmax(-1)
     kl = (target * (target.log() - logits.log_softmax(-1))).sum(-1).mean().item()
     soft = AttentionBranchLoss(branch, temperature=2.0)(data)
