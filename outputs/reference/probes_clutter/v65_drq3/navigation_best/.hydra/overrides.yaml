@@ -1,0 +1,3 @@
+- checkpoint=/work/runs/v65_drq3/checkpoints/best.pt
+- trials=50
+- baselines=[]
