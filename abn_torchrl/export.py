@@ -160,8 +160,10 @@ def export_agent(run: Path, destination: Path, evaluation: list[dict], command: 
         branch_path = destination.with_name(f"attention_{destination.stem.removeprefix('dqn_')}.pt")
         save_checkpoint(branch_path, {**branch_state, "dqn_checkpoint": str(destination)})
         written += (branch_path,)
+        temperature = branch_state.get("config", {}).get("distill", {}).get("temperature", 0.0)
+        labels = f", trained on softmax(Q / {temperature:g}) (`distill.temperature`)" if temperature else ""
         branch_lines = [f"- attention branch: `{branch_path}`, validation agreement with this DQN "
-                        f"{validation['agreement']:.3f} on {validation['states']} held-out states"]  # fmt: skip
+                        f"{validation['agreement']:.3f} on {validation['states']} held-out states{labels}"]  # fmt: skip
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
     env = state["config"]["env"]
     card = destination.with_suffix(".md")

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import pytest
 
@@ -45,6 +46,22 @@ def test_the_card_keeps_the_agent_rows_of_every_file_and_the_branch_follows_the_
     exported_dqn = tmp_path / "out" / "dqn_semantic.pt"
     assert load_checkpoint(branch_file, "attention_branch")["dqn_checkpoint"] == str(exported_dqn)
     load_branch(branch_file, load_dqn_network(exported_dqn)[0])
+
+
+def test_the_card_names_a_branch_trained_on_soft_labels(tiny_distill_run, tmp_path):
+    distill_run, _ = tiny_distill_run
+    state = load_checkpoint(distill_run, "attention_branch")
+    cards = []
+    for temperature in (0.0, 1.0):
+        folder = tmp_path / f"t{temperature:g}"
+        shutil.copytree(distill_run, folder / "distill")
+        state["config"]["distill"]["temperature"] = temperature
+        save_checkpoint(folder / "distill" / "checkpoints" / "attention_branch.pt", state)
+        (folder / "sim.json").write_text(json.dumps([row(state["dqn_checkpoint"], "seen", 7)]))
+        main(export(state["dqn_checkpoint"], folder, folder / "sim.json", branch=folder / "distill"))
+        cards.append((folder / "out" / "dqn_semantic.md").read_text())
+    assert "softmax(Q" not in cards[0]
+    assert "held-out states, trained on softmax(Q / 1) (`distill.temperature`)" in cards[1]
 
 
 def test_rows_of_agents_without_the_camera_follow_the_agents_own(tiny_distill_run, tmp_path):
