@@ -48,7 +48,7 @@ def build_network(cfg: DictConfig) -> NavQNetwork:
 # (``train.save_replay`` changes no behaviour: the default, so that a resumed old run saves its buffer from then on).
 ADDED_OPTIONS = {
     "env": {"obstacle_memory": 0, "obstacle_memory_range": 2.0, "obstacle_memory_map": False, "stall_meter": 0,
-            "frame_stack": 1, "collision_margin": 0.0, "replay_failed": 0.0,
+            "subgoal_lookahead": 0, "frame_stack": 1, "collision_margin": 0.0, "replay_failed": 0.0,
             "rewards": {"progress": "euclidean", "proximity": 0.0, "proximity_m": 0.15},
             "clutter": {"walkers": 0, "walker_span_m": 1.6, "walker_speed_m": 0.1}},
     "model": {"dueling": False, "recurrent_hidden": 0, "recurrent_skip": False},

@@ -21,8 +21,9 @@ KEPT = ("kind", "loss", "config", "frames", "updates", "wall_time_s")
 
 def describe_inputs(env: dict) -> str:
     """What the network reads, for the card: input, image size, camera, memory and layouts."""
-    actions, frames = action_history(env), frame_stack(env)
-    memory = ["last action"] if actions == 1 else [f"last {actions} actions"] if actions else []
+    actions, frames, ahead = action_history(env), frame_stack(env), env.get("subgoal_lookahead", 0)
+    memory = [f"the {ahead} sub-goal{'s' * (ahead > 1)} after the current one"] if ahead else []
+    memory += ["last action"] if actions == 1 else [f"last {actions} actions"] if actions else []
     memory += [f"{frames}-frame stack"] if frames > 1 else []
     stall = env.get("stall_meter", 0)
     memory += [f"a stall meter of {stall} steps"] if stall else []

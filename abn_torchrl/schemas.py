@@ -563,6 +563,7 @@ class EnvSchema:
     plan_on_nominal_layout: bool = MISSING
     clutter: ClutterSchema = MISSING
     subgoal_track_radius: float = MISSING
+    subgoal_lookahead: int = MISSING
     obstacle_memory: int = MISSING
     obstacle_memory_range: float = MISSING
     obstacle_memory_map: bool = MISSING

@@ -109,6 +109,9 @@ def test_the_card_names_every_memory_the_network_reads():
     blind = env | {"input": "blind", "obstacle_memory_map": True}
     assert describe_inputs(blind) == ("`blind` (a constant 64 px image, last 4 actions, a 24-bin obstacle memory of "
                                       "2 m of the planner's map alone), trained on layouts living_room")  # fmt: skip
+    assert describe_inputs(env | {"subgoal_lookahead": 2, "previous_action": 0}).startswith(
+        "`semantic` (64 px, 120 deg camera, the 2 sub-goals after the current one, a 24-bin obstacle memory"
+    )
 
 
 def test_the_card_names_a_training_rule_that_ends_stalled_episodes():

@@ -70,6 +70,7 @@ def test_smoke_run_writes_a_loadable_checkpoint(compose_config, tmp_path):
         (["env.previous_action=true"], 3, 5),
         (["env.previous_action=4", "env.stall_meter=32"], 3, 15),
         (["env.obstacle_memory=8", "model.dueling=true"], 3, 10),
+        (["env.subgoal_lookahead=2"], 3, 6),
         (["train.collector=multiasync", "train.n_steps=3"], 3, 2),
         (["env.frame_stack=4", "train.replay_images=float32"], 12, 2),
     ],
@@ -626,6 +627,7 @@ def test_drq_shifts_the_images_that_the_loss_replays_and_nothing_else(compose_co
         ("env.frame_stack=0", "env.frame_stack"),
         ("train.priority_alpha=1.5", "train.priority_alpha"),
         ("env.obstacle_memory=-2", "env.obstacle_memory"),
+        ("env.subgoal_lookahead=-1", "env.subgoal_lookahead"),
         ("train.stall_limit=-1", "train.stall_limit"),
         ("train.image_shift=-1", "train.image_shift"),
         ("train.image_shift=32", "train.image_shift"),  # half of the 64 px image

@@ -74,6 +74,9 @@ class HomeNavConfig:
     ``subgoal_track_radius``: if positive, a sub-goal also counts as passed once the robot, within this
     distance of the path, has driven past it along the path (``PathProgress``); 0 (the default) turns
     that off: sub-goals are passed within ``subgoal_radius`` plus their reach (docs/env.md).
+    ``subgoal_lookahead``: if positive, the output also holds ``subgoal_ahead``, the (angle, distance) of
+    this many sub-goals after the current one (the goal repeated past the path's end): where the path
+    resumes beyond an obstacle on it; 0 (the default) shows the current sub-goal only, as the paper does.
     ``obstacle_memory``: if positive, the output also holds ``obstacle_scan``, this many bearing bins of
     what the camera's earlier views of the episode hit within ``obstacle_memory_range`` m
     (:class:`~abn_torchrl.envs.obstacle_memory.ObstacleMemory`); 0 (the default) turns it off.
@@ -113,6 +116,7 @@ class HomeNavConfig:
     plan_on_nominal_layout: bool = False
     clutter: ClutterConfig = field(default_factory=ClutterConfig)
     subgoal_track_radius: float = 0.0
+    subgoal_lookahead: int = 0
     obstacle_memory: int = 0
     obstacle_memory_range: float = 2.0
     obstacle_memory_map: bool = False
@@ -162,6 +166,9 @@ class HomeNavConfig:
             raise ValueError(f"swap_prob must be in [0, 1], got {self.swap_prob}")
         if not (_is_number(self.replay_failed) and 0 <= self.replay_failed < 1):
             raise ValueError(f"replay_failed must be a probability in [0, 1) (0: off), got {self.replay_failed!r}")
+        ahead = self.subgoal_lookahead
+        if isinstance(ahead, bool) or not isinstance(ahead, int) or ahead < 0:
+            raise ValueError(f"subgoal_lookahead must be a number of sub-goals >= 0 (0: off), got {ahead!r}")
         bins = self.obstacle_memory
         if isinstance(bins, bool) or not isinstance(bins, int) or bins < 0:
             raise ValueError(f"obstacle_memory must be a number of bearing bins >= 0 (0: off), got {bins!r}")
@@ -236,7 +243,8 @@ class HomeNavCore:
     the rendered observation, as numpy arrays. ``HomeNavEnv`` and ``HomeNavGymEnv`` adapt it.
 
     :meth:`reset` and :meth:`step` return fresh arrays keyed like the TorchRL env's output: the
-    requested sensors, ``obstacle_scan`` (bins,) with ``obstacle_memory``, ``subgoal`` (2,), ``pose`` (3,),
+    requested sensors, ``obstacle_scan`` (bins,) with ``obstacle_memory``, ``subgoal`` (2,),
+    ``subgoal_ahead`` (2 * K,) with ``subgoal_lookahead`` K, ``pose`` (3,),
     ``goal_distance`` (1,) and ``reward`` (1,) float32, and ``collision``,
     ``success``, ``terminated``, ``truncated``, ``done`` bool (1,).
 
@@ -459,9 +467,11 @@ class HomeNavCore:
             self._geodesic_fields[index] = self._geodesic.field(self.progress.subgoal, self.progress.radii[index])
         return self._geodesic.at(self._geodesic_fields[index], self._pose[:2])
 
-    def subgoal(self) -> tuple[float, float]:
-        """The current sub-goal as (angle relative to the heading, positive left; distance)."""
-        sx, sy = self.progress.subgoal
+    def subgoal(self, ahead: int = 0) -> tuple[float, float]:
+        """The current sub-goal (or the one ``ahead`` after it, the goal past the path's end) as (angle relative
+        to the heading, positive left; distance)."""
+        subgoals = self.progress.subgoals
+        sx, sy = subgoals[min(self.progress.index + ahead, len(subgoals) - 1)]
         x, y, yaw = self._pose
         return _wrap_angle(math.atan2(sy - y, sx - x) - yaw), math.hypot(sx - x, sy - y)
 
@@ -504,6 +514,9 @@ class HomeNavCore:
             out["obstacle_scan"] = self.memory.scan(tuple(self._pose))
             if self.config.sensors:  # a blind agent's memory holds the map alone
                 self.memory.add(self.renderer.world_points())
+        if self.config.subgoal_lookahead:
+            ahead = range(1, self.config.subgoal_lookahead + 1)
+            out["subgoal_ahead"] = np.array([v for k in ahead for v in self.subgoal(k)], dtype=np.float32)
         goal_distance = math.dist(self._pose[:2], self.episode.goal)
         values = np.array([*self.subgoal(), *self._pose, goal_distance, reward], dtype=np.float32)
         flags = np.array([collision, success, terminated, truncated, terminated or truncated])

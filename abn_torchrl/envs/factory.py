@@ -74,9 +74,10 @@ def action_history(transform: Mapping[str, Any]) -> int:
 
 
 def subgoal_scalars(config: HomeNavConfig, transform: Mapping[str, Any]) -> int:
-    """Length of the network's sub-goal vector: angle and distance, the past actions' one-hots, the stall
-    meter, the obstacle scan."""
-    return 2 + 3 * action_history(transform) + bool(transform.get("stall_meter", 0)) + config.obstacle_memory
+    """Length of the network's sub-goal vector: angle and distance of the current and the looked-ahead sub-goals,
+    the past actions' one-hots, the stall meter, the obstacle scan."""
+    stall = bool(transform.get("stall_meter", 0))
+    return 2 * (1 + config.subgoal_lookahead) + 3 * action_history(transform) + stall + config.obstacle_memory
 
 
 def frame_stack(transform: Mapping[str, Any]) -> int:
@@ -111,7 +112,8 @@ def make_env(
         steps.append(StallMeter(stall_window, out_key="stall"))
     appended = ["previous_action"] * bool(history) + ["stall"] * bool(stall_window)
     appended += ["obstacle_scan"] * bool(config.obstacle_memory)
-    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), append_keys=appended))
+    pairs = ["subgoal_ahead"] * bool(config.subgoal_lookahead)
+    steps.append(SubgoalEncoding(transform.get("subgoal_max_distance", 2.0), pair_keys=pairs, append_keys=appended))
     max_depth = transform.get("max_depth", 5.0)
     frames = frame_stack(transform)
     image_key = "frame" if frames > 1 else "image"

@@ -38,6 +38,11 @@ def observation_fields(config: HomeNavConfig, layouts: Sequence[Layout]) -> dict
         **{name: cameras[name] for name in config.sensors},
         **({"obstacle_scan": Field((config.obstacle_memory,), np.float32, 0.0, 1.0)} if config.obstacle_memory else {}),
         "subgoal": Field((2,), np.float32, (-math.pi, 0.0), (math.pi, diagonal)),  # angle, positive left; distance
+        **(
+            {"subgoal_ahead": Field((2 * ahead,), np.float32, (-math.pi, 0.0) * ahead, (math.pi, diagonal) * ahead)}
+            if (ahead := config.subgoal_lookahead)
+            else {}
+        ),  # the next sub-goals' (angle, distance) pairs
         "pose": Field((3,), np.float32, (0.0, 0.0, -math.pi), (size_x, size_y, math.pi)),  # x, y, yaw
         "collision": flag,
         "success": flag,

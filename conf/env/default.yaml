@@ -65,6 +65,8 @@ replay_failed: 0.0           # > 0 (training only; evaluation uses 0): the proba
                              # as the score); 0: off, the episode stream alone
 subgoal_track_radius: 0.0    # > 0: a sub-goal also counts as passed once the robot, within this of the path, has driven
                              # past it along the path (0: off, see docs/env.md "Sub-goal tracking")
+subgoal_lookahead: 0         # > 0: the network also sees this many sub-goals after the current one (angle, distance each,
+                             # the goal repeated past the path's end): where the path resumes past an obstacle; 0: off
 obstacle_memory: 0           # > 0: this many bearing bins of what the camera's earlier views hit (a remembered range scan,
                              # docs/env.md "Obstacle memory") join the sub-goal vector; 0: off (the paper's agent)
 obstacle_memory_range: 2.0   # metres: the farthest remembered obstacle that counts

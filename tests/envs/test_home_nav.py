@@ -146,6 +146,23 @@ def test_sub_goal_reward_progress_reward_and_success(tmp_path):
     assert all(30.0 - 1.0 <= r <= 30.0 + 1.0 for r in hits)  # r_goal plus that step's progress term
 
 
+def test_the_looked_ahead_sub_goals_follow_the_current_one_and_repeat_the_goal_past_the_end(tmp_path):
+    room = fixed_room(tmp_path, start=(1.0, 2.5, 90.0), goal=(3.6, 2.5))
+    env = HomeNavEnv(room, seed=0, subgoal_lookahead=2, **SMALL)
+    check_env_specs(env)
+    td = env.reset()
+    subgoals = env.episode.subgoals  # three, along y = 2.5, the robot facing +y (they lie to its right)
+    while not td["done"].item():
+        index, (x, y, yaw) = env.core.subgoal_index, env.pose
+        ahead = [subgoals[min(index + k, len(subgoals) - 1)] for k in (1, 2)]
+        expected = [v for sx, sy in ahead for v in (math.atan2(sy - y, sx - x) - yaw, math.hypot(sx - x, sy - y))]
+        torch.testing.assert_close(td["subgoal_ahead"], torch.tensor(expected, dtype=torch.float32))
+        td = act(env, td, 0 if env.pose[2] < 0.1 else 2)  # turn right to face the goal, then drive
+    assert td["success"].item()
+    with pytest.raises(ValueError, match="subgoal_lookahead must be a number of sub-goals"):
+        HomeNavEnv(subgoal_lookahead=-1)
+
+
 def test_turns_change_heading_by_turn_angle_and_give_no_reward(tmp_path):
     env = HomeNavEnv(fixed_room(tmp_path, start=(2.5, 2.5, 170.0), goal=(0.5, 0.5)), seed=0, **SMALL)
     td = env.reset()

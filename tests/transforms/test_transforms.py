@@ -105,6 +105,20 @@ def test_subgoal_spec_bounds_angle_in_minus_one_one_and_distance_in_zero_one(bat
     assert torch.equal(out.space.high, torch.ones(*batch, 2))
 
 
+def test_subgoal_encoding_encodes_the_looked_ahead_pairs_like_the_sub_goal_before_the_appended_vectors():
+    encode = SubgoalEncoding(max_distance=2.0, pair_keys=["subgoal_ahead"], append_keys=["stall"])
+    td = apply(encode, subgoal=torch.tensor([math.pi / 2, 1.0]), subgoal_ahead=torch.tensor([-math.pi, 5.0, 0.3, 0.5]),
+               stall=torch.tensor([0.7]))  # fmt: skip
+    expected = torch.tensor([0.5, 0.5, -1.0, 1.0, 0.3 / math.pi, 0.25, 0.7])
+    torch.testing.assert_close(td["subgoal_features"], expected)
+    spec = Composite(subgoal=Unbounded(shape=(4, 2)), subgoal_ahead=Unbounded(shape=(4, 4)),
+                     stall=Bounded(0.0, 1.0, shape=(4, 1)), shape=(4,))  # fmt: skip
+    out = encode.transform_observation_spec(spec)["subgoal_features"]
+    assert out.shape == (4, 7)
+    assert torch.equal(out.space.low[0], torch.tensor([-1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0]))
+    assert torch.equal(out.space.high, torch.ones(4, 7))
+
+
 # --- SelectInput -------------------------------------------------------------------------------
 
 
