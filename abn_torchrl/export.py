@@ -93,6 +93,21 @@ def describe_training(state: dict) -> list[str]:
     return [*lines, f"- wall time: {state['wall_time_s'] / 60:.1f} min on the 2-CPU machine"]
 
 
+def run_lines(run: str | Path, state: dict) -> list[str]:
+    """The card's line on the whole training run, from the ``train.json`` of the run folder that holds the exported
+    checkpoint, when the run went on past these weights (its selection chose earlier ones): frames and time of both
+    are then not the same."""
+    path = checkpoint_path(run, "dqn").resolve()
+    summary = next((folder / "train.json" for folder in path.parents[:3] if (folder / "train.json").is_file()), None)
+    if summary is None:
+        return []
+    whole = json.loads(summary.read_text())
+    if whole["frames"] == state["frames"]:
+        return []
+    return [f"- the whole run: {whole['frames']} frames in {whole['wall_time_s'] / 60:.1f} min (`train.json`); these "
+            f"weights are its checkpoint at {state['frames']} frames"]  # fmt: skip
+
+
 def evaluation_lines(evaluation: list[dict], baseline: bool = False) -> list[str]:
     """One card line per evaluated column (rows of ``navigation.json``); a ``baseline`` line names its agent."""
     lines = []
@@ -176,6 +191,7 @@ def export_agent(run: Path, destination: Path, evaluation: list[dict], command: 
             f"- command: `{command}`",
             f"- exported at commit `{commit}`",
             *describe_training(state),
+            *run_lines(run, state),
             *evaluation_lines(evaluation),
             *evaluation_lines(baselines, baseline=True),
             *branch_lines,

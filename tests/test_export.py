@@ -101,6 +101,25 @@ def test_no_row_of_the_agent_or_a_branch_of_another_dqn_is_refused(tiny_distill_
     assert not (tmp_path / "out").exists()  # checked before the first file is written
 
 
+def test_the_card_gives_the_whole_runs_frames_and_time_when_its_selection_chose_earlier_weights(tiny_dqn_run, tmp_path):
+    run = tmp_path / "run"
+    shutil.copytree(tiny_dqn_run, run)
+    state = load_checkpoint(run, "dqn")
+    summary = json.loads((run / "train.json").read_text())
+    (run / "sim.json").write_text(json.dumps([row(str(run / "checkpoints" / "dqn.pt"), "seen", 7)]))
+
+    def card() -> str:
+        main(export(run, tmp_path, run / "sim.json"))
+        return (tmp_path / "out" / "dqn_semantic.md").read_text()
+
+    assert summary["frames"] == state["frames"] and "whole run" not in card()
+    (run / "train.json").write_text(json.dumps(summary | {"frames": 638528, "wall_time_s": 3971.0}))
+    assert (
+        f"- the whole run: 638528 frames in 66.2 min (`train.json`); these weights are its checkpoint at "
+        f"{state['frames']} frames" in card()
+    )
+
+
 def test_the_card_names_every_memory_the_network_reads():
     env = {"input": "semantic", "image_size": 64, "camera_fov_deg": 120, "layout": ["living_room"],
            "previous_action": 4, "obstacle_memory": 24, "obstacle_memory_range": 2.0}  # fmt: skip
