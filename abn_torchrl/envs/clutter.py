@@ -146,12 +146,16 @@ class ClutterPlacer:
     them), the others beside it; none within ``keep_clear_m`` of start or goal, none overlapping a
     wall, furniture or another item, all inside the room; the set is kept only if the goal stays
     reachable for the robot (a connected free region of the true map), otherwise it is redrawn.
+    ``contact_margin`` is the env's ``collision_margin``: the robot fits where its clearance is at least
+    ``robot_radius`` plus this, which is where a covered sub-goal is reached from (placement ignores it).
     """
 
-    def __init__(self, config: ClutterConfig, robot_radius: float, robot_height: float) -> None:
+    def __init__(self, config: ClutterConfig, robot_radius: float, robot_height: float,
+                 contact_margin: float = 0.0) -> None:  # fmt: skip
         self.config = config
         self.robot_radius = robot_radius
         self.robot_height = robot_height
+        self.contact_margin = contact_margin
 
     def place(
         self,
@@ -268,9 +272,10 @@ class ClutterPlacer:
         return start_label != 0 and start_label == labels[_cell(clearance, goal)]
 
     def subgoal_reach(self, clearance: ClearanceMap, items: tuple[Furniture, ...], subgoals: np.ndarray) -> np.ndarray:
-        """Per sub-goal, how far the nearest point where the robot fits is (0 where it fits on the
-        sub-goal itself): a sub-goal inside or beside an item is reached from that far."""
-        free = self.true_clearance(clearance, items) >= self.robot_radius
+        """Per sub-goal, how far the nearest point where the robot fits without a crash (``contact_margin``
+        included) is (0 where it fits on the sub-goal itself): a sub-goal inside or beside an item is reached
+        from that far."""
+        free = self.true_clearance(clearance, items) >= self.robot_radius + self.contact_margin
         reach = np.zeros(len(subgoals))
         search = max((math.hypot(item.size[0], item.size[1]) / 2 for item in items), default=0.0) + self.robot_radius
         for i, point in enumerate(subgoals):

@@ -259,7 +259,8 @@ class HomeNavCore:
         self.layouts: list[Layout] = [layout for homes in self.homes for layout in homes]
         self._check_fixed_endpoints()
         self._worlds = {id(layout): World(layout, cfg.robot_height) for layout in self.layouts}
-        clutter = ClutterPlacer(cfg.clutter, cfg.robot_radius, cfg.robot_height) if cfg.clutter.enabled else None
+        clutter = (ClutterPlacer(cfg.clutter, cfg.robot_radius, cfg.robot_height, cfg.collision_margin)
+                   if cfg.clutter.enabled else None)  # fmt: skip
         self.sampler = EpisodeSampler(
             cfg.robot_radius, cfg.planning_margin, cfg.min_goal_distance, cfg.planner, clutter
         )

@@ -89,6 +89,20 @@ def test_a_sub_goal_covered_by_clutter_is_reached_from_where_the_robot_fits(clut
     assert covered > 0
 
 
+def test_a_training_margin_moves_where_a_covered_sub_goal_is_reached_from_out_by_the_margin(cluttered):
+    margin = 0.08  # preset=memory_margin's env.collision_margin: a step ending nearer than radius + margin crashes
+    margined = HomeNavEnv(HOMES, sensors=("semantic",), seed=0, clutter=CLUTTER, collision_margin=margin, **SMALL)
+    covered = 0
+    for (seed, plain), (_, episode) in zip(episodes(cluttered, range(12)), episodes(margined, range(12)), strict=True):
+        np.testing.assert_array_equal(plain.subgoals, episode.subgoals)  # the same episode: placement ignores it
+        near = episode.world.clearance(episode.subgoals) < cluttered.config.robot_radius + margin - 0.04  # grid cell
+        assert (episode.subgoal_reach[near] > 0).all(), seed
+        was_covered = plain.subgoal_reach > 0.04
+        assert (episode.subgoal_reach[was_covered] >= plain.subgoal_reach[was_covered] + margin - 0.03).all(), seed
+        covered += int(was_covered.sum())
+    assert covered > 0
+
+
 def test_a_detour_round_a_blocking_item_resumes_the_sub_goals_and_earns_every_r_goal():
     tracked = HomeNavEnv(HOMES, sensors=(), seed=0, clutter=CLUTTER, subgoal_track_radius=1.0, **SMALL)
     oracle = OracleFollower(tracked, tracked.config.turn_deg / 2)  # drives round the clutter it knows
