@@ -275,9 +275,10 @@ class ClutterPlacer:
         """Per sub-goal, how far the nearest point where the robot fits without a crash (``contact_margin``
         included) is (0 where it fits on the sub-goal itself): a sub-goal inside or beside an item is reached
         from that far."""
-        free = self.true_clearance(clearance, items) >= self.robot_radius + self.contact_margin
+        fits = self.robot_radius + self.contact_margin
+        free = self.true_clearance(clearance, items) >= fits
         reach = np.zeros(len(subgoals))
-        search = max((math.hypot(item.size[0], item.size[1]) / 2 for item in items), default=0.0) + self.robot_radius
+        search = max((math.hypot(item.size[0], item.size[1]) / 2 for item in items), default=0.0) + fits
         for i, point in enumerate(subgoals):
             if free[_cell(clearance, point)]:
                 continue

@@ -10,12 +10,14 @@ import pytest
 import torch
 
 from abn_torchrl.envs import GeodesicTeacher, HomeNavEnv, OccupancyReplanner, OracleFollower, Replanner, follow_episode
-from abn_torchrl.envs.clutter import ClutterConfig, densify
+from abn_torchrl.envs.clutter import ClutterConfig, ClutterPlacer, densify
 from abn_torchrl.envs.core import FORWARD
+from abn_torchrl.envs.episodes import World
 from abn_torchrl.envs.evaluation import rollout_episode
 from abn_torchrl.envs.follower import true_map_path
+from abn_torchrl.scene import load_layout
 from abn_torchrl.scene.geometry import rects_overlap
-from abn_torchrl.scene.layout import items_footprints
+from abn_torchrl.scene.layout import Furniture, items_footprints
 
 HOMES = ["living_room", "living_dining", "bedroom_corridor"]
 CLUTTER = {"min_count": 1, "max_count": 3, "blocking": 1}
@@ -101,6 +103,14 @@ def test_a_training_margin_moves_where_a_covered_sub_goal_is_reached_from_out_by
         assert (episode.subgoal_reach[was_covered] >= plain.subgoal_reach[was_covered] + margin - 0.03).all(), seed
         covered += int(was_covered.sum())
     assert covered > 0
+
+
+@pytest.mark.parametrize("margin", [0.0, 0.08])
+def test_a_sub_goal_in_the_middle_of_a_small_box_is_reached_from_its_sides_out_by_the_margin(margin):
+    box = Furniture("carton_box", (2.5, 2.5), 0.0, (0.3, 0.3, 0.3))
+    placer = ClutterPlacer(ClutterConfig(), robot_radius=0.22, robot_height=1.0, contact_margin=margin)
+    (reach,) = placer.subgoal_reach(World(load_layout("empty_room"), 1.0).clearance_map, (box,), np.array([[2.5, 2.5]]))
+    assert reach == pytest.approx(0.15 + 0.22 + margin, abs=0.025)  # half the box, the radius, the margin: a grid cell
 
 
 def test_a_detour_round_a_blocking_item_resumes_the_sub_goals_and_earns_every_r_goal():
