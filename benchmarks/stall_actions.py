@@ -12,7 +12,9 @@ column's homes; the real column is skipped. F = forward, L = turn left,
 R = turn right; the replayed trial must end as the evaluation's did, or the script says so. For each stall it also
 says where the robot was stuck: the centre of its last 100 positions, the nearest clutter item's distance from
 there, and what lies on the straight line from there to the sub-goal it was tracking at the end (clutter, the
-home's walls or furniture, or nothing); a count of the three closes each column.
+home's walls or furniture, or nothing); and that sub-goal's reach (how far from it the robot fits: 0 unless an
+item covers it) and how far outside the radius that passes it (``subgoal_radius`` plus the reach) the robot's last
+100 positions stayed at their closest. Counts of the three lines and of covered sub-goals close each column.
 """
 
 from __future__ import annotations
@@ -33,6 +35,8 @@ from abn_torchrl.evaluate import env_overrides, evaluation_config
 from abn_torchrl.modules import carry_recurrent_state
 
 ACTION_LETTERS = "FLR"
+COVERED_M = 0.05  # a sub-goal with at least this reach is covered by an item (2 grid cells)
+NEAR_PASS_M = 0.10  # a stall this close to a sub-goal's passing radius missed it by less than half a forward step
 
 
 def line_crosses(episode, radius: float, start: np.ndarray, end: np.ndarray) -> str:
@@ -54,6 +58,15 @@ def stuck_place(env, poses: np.ndarray) -> tuple[np.ndarray, float, str, float]:
     crosses = line_crosses(core.episode, core.config.robot_radius, centre, subgoal)
     clutter_m = float(core.episode.world.clutter_clearance(centre[None])[0])
     return centre, clutter_m, crosses, float(np.linalg.norm(subgoal - centre))
+
+
+def pass_shortfall(env, poses: np.ndarray) -> tuple[float, float]:
+    """For the episode ``env`` just ran with ``poses``: the current sub-goal's reach, and how far outside the radius
+    that passes it the closest of the last ``STALL_WINDOW_STEPS`` positions stayed (negative: inside)."""
+    core = base_env(env).core
+    radius = float(core.progress.radii[core.progress.index])
+    closest = np.linalg.norm(poses[-STALL_WINDOW_STEPS:, :2] - core.progress.subgoal, axis=1).min()
+    return radius - core.config.subgoal_radius, float(closest) - radius
 
 
 def blocked_share(env, rollout, near_m: float) -> tuple[int, int]:
@@ -96,7 +109,7 @@ def main() -> None:
         env = carry_recurrent_state(env, policy)
         stalls = [t for t in column["trials_detail"] if t.get("stalled")][: args.per_column]
         print(f"{column['column']}: {column['stalled_timeouts']} of {column['timeouts']} time-outs stalled")
-        lines_to_subgoal, stuck_clutter_m = collections.Counter(), []
+        lines_to_subgoal, stuck_clutter_m, shortfalls = collections.Counter(), [], []
         for trial in stalls:
             with torch.no_grad():
                 rollout = rollout_episode(env, policy, trial["seed"])
@@ -106,13 +119,18 @@ def main() -> None:
             poses = trajectory_poses(rollout)
             same = len(rollout) == trial["steps"] and stalled(poses)
             centre, clutter_m, crosses, subgoal_m = stuck_place(env, poses)
+            reach, short = pass_shortfall(env, poses)
             lines_to_subgoal[crosses] += 1
             stuck_clutter_m.append(clutter_m)
+            shortfalls += [short] if reach >= COVERED_M else []
             print(f"  {trial['layout']} seed {trial['seed']}: {tail}  last 100 {dict(counts)}"
                   f"{'' if same else '  (replay differs from the evaluation)'}")  # fmt: skip
             print(f"    stuck at ({centre[0]:.2f}, {centre[1]:.2f}): nearest clutter {clutter_m:.2f} m, the sub-goal "
-                  f"{subgoal_m:.2f} m away, the line to it {crosses}")  # fmt: skip
+                  f"{subgoal_m:.2f} m away, the line to it {crosses}; its reach {reach:.2f} m, the closest of the "
+                  f"last {STALL_WINDOW_STEPS} positions {short:.2f} m outside the radius that passes it")  # fmt: skip
         print(f"  the line from where it was stuck to its sub-goal: {dict(lines_to_subgoal)}")
+        print(f"  stuck at a sub-goal an item covers (reach >= {COVERED_M} m): {len(shortfalls)} of {len(stalls)}, "
+              f"{sum(s <= NEAR_PASS_M for s in shortfalls)} of them within {NEAR_PASS_M} m of passing it")  # fmt: skip
         nearest = max(stuck_clutter_m, default=2.0)
         blocked, steps = 0, 0
         successes = [t for t in column["trials_detail"] if t["success"]][: args.successes]
