@@ -94,12 +94,12 @@ def describe_training(state: dict) -> list[str]:
 
 
 def run_lines(run: str | Path, state: dict) -> list[str]:
-    """The card's line on the whole training run, from the ``train.json`` of the run folder that holds the exported
-    checkpoint, when the run went on past these weights (its selection chose earlier ones): frames and time of both
-    are then not the same."""
+    """The card's line on the whole training run, from the ``train.json`` of a train_dqn run folder whose
+    ``checkpoints/`` holds the exported checkpoint, when the run went on past these weights (its selection chose
+    earlier ones): frames and time of both are then not the same."""
     path = checkpoint_path(run, "dqn").resolve()
-    summary = next((folder / "train.json" for folder in path.parents[:3] if (folder / "train.json").is_file()), None)
-    if summary is None:
+    summary = path.parent.parent / "train.json"
+    if path.parent.name != "checkpoints" or not summary.is_file():
         return []
     whole = json.loads(summary.read_text())
     if whole["frames"] == state["frames"]:
